@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+# Benchmark binaries are added by the files below; each compares our way with PCL's in one run.
+file(GLOB CBOSTM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${CBOSTM_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE cbostm::cbostm benchmark::benchmark)
+  cbostm_target_options(${name})
+  cbostm_link_pcl(${name})
+endforeach()

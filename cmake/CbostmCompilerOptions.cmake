@@ -1,0 +1,28 @@
+# One place for the flags of our own targets (PCL's prebuilt libraries are not rebuilt).
+#
+# CBOSTM_ARCH picks the instruction set of our code. x86-64-v2 (SSE4.2 + POPCNT) makes the
+# signature popcount a single instruction while keeping Eigen's 16-byte alignment, which is what
+# Debian's SSE2-built libpcl expects; -march=native with AVX changes that alignment and breaks
+# pcl::CropBox (see docs/building.md).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(CBOSTM_ARCH "x86-64-v2" CACHE STRING "Value of -march for cbostm's own code (empty = compiler default)")
+else()
+  set(CBOSTM_ARCH "" CACHE STRING "Value of -march for cbostm's own code (empty = compiler default)")
+endif()
+
+function(cbostm_target_options target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CBOSTM_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(CBOSTM_ARCH)
+    target_compile_options(${target} PRIVATE -march=${CBOSTM_ARCH})
+  endif()
+endfunction()
+
+# PCL's headers trigger warnings we cannot fix; include them as system headers.
+function(cbostm_link_pcl target)
+  target_include_directories(${target} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(${target} PRIVATE ${PCL_DEFINITIONS})
+  target_link_libraries(${target} PRIVATE ${PCL_LIBRARIES})
+endfunction()

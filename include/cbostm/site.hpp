@@ -1,0 +1,68 @@
+#pragma once
+// The site file: which robots patrol, and which objects they inspect. Schema in docs/site-file.md.
+#include <cbostm/area.hpp>
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cbostm {
+
+// How a signature is compared with a template.
+enum class Scoring {
+  agreement,  // the seed's: fraction of all N bits on which the two agree (1-1 and 0-0)
+  jaccard,    // occupied-weighted: |A and B| / |A or B|, blind to the many empty cells
+};
+[[nodiscard]] const char* to_string(Scoring s);
+
+struct RejectRule {
+  enum class Kind { never, fixed, automatic };
+  Kind kind = Kind::never;
+  double threshold = 0.0;  // for Kind::fixed, in [0, 1]
+};
+
+struct RobotSpec {
+  std::string name;
+  Eigen::Isometry3d R_T_S = Eigen::Isometry3d::Identity();  // sensor pose on the robot base
+};
+
+struct ObjectSpec {
+  std::string id;
+  std::string model;  // metrics are aggregated per model
+  AreaBox area;
+  GridShape grid;
+  std::vector<std::string> labels;  // report order
+  std::uint32_t min_points = 1;     // points for a voxel to count as occupied
+  // Fewer points than this in the area and the frame is taken not to show the object at all.
+  std::uint32_t min_area_points = 20;
+  RejectRule reject_below;
+  std::string on_reject = "unknown";  // a label of `labels`, or "unknown"
+  Scoring scoring = Scoring::agreement;
+  int line = 0;  // where the object starts in the site file, for messages
+
+  [[nodiscard]] bool has_label(const std::string& label) const;
+};
+
+struct Site {
+  std::filesystem::path path;
+  std::vector<RobotSpec> robots;
+  std::vector<ObjectSpec> objects;
+
+  // Throw cbostm::Error naming the site file and listing the known ids.
+  [[nodiscard]] const ObjectSpec& object(const std::string& id) const;
+  [[nodiscard]] const RobotSpec& robot(const std::string& name) const;
+  [[nodiscard]] const ObjectSpec* find_object(const std::string& id) const;
+};
+
+// Parses and validates a site file. Unknown, missing, mistyped and out-of-range keys throw
+// cbostm::Error as "FILE:LINE: KEY: what is wrong".
+[[nodiscard]] Site load_site(const std::filesystem::path& path);
+
+// A fingerprint of what a signature depends on (area, grid, min_points): templates recorded under
+// another fingerprint are refused.
+[[nodiscard]] std::string area_fingerprint(const ObjectSpec& object);
+
+}  // namespace cbostm

@@ -1,0 +1,191 @@
+#include <cbostm/site.hpp>
+
+#include <cbostm/error.hpp>
+#include <cbostm/pose.hpp>
+
+#include "yaml_util.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <set>
+
+namespace cbostm {
+namespace {
+
+// Ids and labels become directory and file names, so keep them to a portable alphabet.
+bool is_safe_name(const std::string& s) {
+  return !s.empty() && s.size() <= 64 && s != "." && s != ".." &&
+         std::all_of(s.begin(), s.end(), [](char c) {
+           return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+         });
+}
+
+void check_name(const yaml::Reader& r, const YAML::Node& at, std::string_view key, const std::string& name) {
+  if (!is_safe_name(name))
+    r.fail(at, key, fmt::format("'{}' is not a valid name (use 1-64 letters, digits, '_', '-', '.')", name));
+}
+
+RobotSpec parse_robot(const yaml::Reader& r, const std::string& name, const YAML::Node& node) {
+  r.expect_map(node, "robot " + name, {"sensor"});
+  const YAML::Node sensor = r.required(node, "sensor");
+  r.expect_map(sensor, "sensor", {"xyz", "rpy"});
+  RobotSpec robot;
+  robot.name = name;
+  robot.R_T_S = pose_from_xyz_rpy_deg(r.vec3(sensor, "xyz"), r.vec3(sensor, "rpy"));
+  return robot;
+}
+
+AreaBox parse_area(const yaml::Reader& r, const YAML::Node& node) {
+  r.expect_map(node, "area", {"center", "size", "rpy"});
+  AreaBox area;
+  area.center = r.vec3(node, "center");
+  area.size = r.vec3(node, "size");
+  if ((area.size.array() <= 0.0).any() || (area.size.array() > 100.0).any())
+    r.fail(node["size"], "area.size", "each edge must be > 0 and <= 100 m");
+  if (node["rpy"].IsDefined()) area.rpy_deg = r.vec3(node, "rpy");
+  return area;
+}
+
+GridShape parse_grid(const yaml::Reader& r, const YAML::Node& node) {
+  if (!node.IsSequence() || node.size() != 3) r.fail(node, "grid", "expected [nx, ny, nz], e.g. [7, 5, 10]");
+  long n[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    n[i] = r.as_integer(node[i], "grid");
+    if (n[i] < 1 || n[i] > 1024) r.fail(node[i], "grid", "each count must be in 1..1024");
+  }
+  if (n[0] * n[1] * n[2] > (1L << 22)) r.fail(node, "grid", "more than 4,194,304 cells");
+  return {static_cast<int>(n[0]), static_cast<int>(n[1]), static_cast<int>(n[2])};
+}
+
+ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
+  r.expect_map(node, "object", {"id", "model", "area", "grid", "labels", "min_points", "min_area_points",
+                                "reject_below", "on_reject", "score"});
+  ObjectSpec o;
+  o.line = r.line(node);
+  o.id = r.string(node, "id");
+  check_name(r, node["id"], "id", o.id);
+  o.model = r.string(node, "model");
+  check_name(r, node["model"], "model", o.model);
+  o.area = parse_area(r, r.required(node, "area"));
+  o.grid = parse_grid(r, r.required(node, "grid"));
+  o.labels = r.strings(node, "labels");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < o.labels.size(); ++i) {
+    check_name(r, node["labels"][i], "labels", o.labels[i]);
+    if (o.labels[i] == "unknown") r.fail(node["labels"][i], "labels", "'unknown' is reserved for rejected frames");
+    if (!seen.insert(o.labels[i]).second)
+      r.fail(node["labels"][i], "labels", fmt::format("label '{}' appears twice", o.labels[i]));
+  }
+  if (node["min_points"].IsDefined()) {
+    const long v = r.integer(node, "min_points");
+    if (v < 1 || v > 1000000) r.fail(node["min_points"], "min_points", "must be in 1..1000000");
+    o.min_points = static_cast<std::uint32_t>(v);
+  }
+  if (node["min_area_points"].IsDefined()) {
+    const long v = r.integer(node, "min_area_points");
+    if (v < 0 || v > 10000000) r.fail(node["min_area_points"], "min_area_points", "must be in 0..10000000");
+    o.min_area_points = static_cast<std::uint32_t>(v);
+  }
+  if (const YAML::Node rb = node["reject_below"]; rb.IsDefined()) {
+    if (rb.IsScalar() && rb.Scalar() == "auto") {
+      o.reject_below.kind = RejectRule::Kind::automatic;
+    } else {
+      if (!rb.IsScalar()) r.fail(rb, "reject_below", "expected a number in [0, 1] or auto");
+      const double v = r.as_number(rb, "reject_below");
+      if (v < 0.0 || v > 1.0) r.fail(rb, "reject_below", fmt::format("{} is outside [0, 1]", v));
+      o.reject_below = {RejectRule::Kind::fixed, v};
+    }
+  }
+  if (node["on_reject"].IsDefined()) {
+    o.on_reject = r.string(node, "on_reject");
+    if (o.on_reject != "unknown" && !o.has_label(o.on_reject))
+      r.fail(node["on_reject"], "on_reject", fmt::format("'{}' is not one of the labels, nor unknown", o.on_reject));
+  }
+  if (node["score"].IsDefined()) {
+    const std::string s = r.string(node, "score");
+    if (s == "agreement") o.scoring = Scoring::agreement;
+    else if (s == "jaccard") o.scoring = Scoring::jaccard;
+    else r.fail(node["score"], "score", fmt::format("'{}' is not agreement or jaccard", s));
+  }
+  return o;
+}
+
+template <typename Named>
+std::string known_names(const std::vector<Named>& items, std::string Named::*name) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i.*name;
+  return out.empty() ? "none" : out;
+}
+
+}  // namespace
+
+const char* to_string(Scoring s) { return s == Scoring::jaccard ? "jaccard" : "agreement"; }
+
+bool ObjectSpec::has_label(const std::string& label) const {
+  return std::find(labels.begin(), labels.end(), label) != labels.end();
+}
+
+const ObjectSpec* Site::find_object(const std::string& id) const {
+  for (const auto& o : objects)
+    if (o.id == id) return &o;
+  return nullptr;
+}
+
+const ObjectSpec& Site::object(const std::string& id) const {
+  if (const ObjectSpec* o = find_object(id)) return *o;
+  throw Error(fmt::format("{}: no object '{}' (known: {})", path.string(), id, known_names(objects, &ObjectSpec::id)));
+}
+
+const RobotSpec& Site::robot(const std::string& name) const {
+  for (const auto& r : robots)
+    if (r.name == name) return r;
+  throw Error(fmt::format("{}: no robot '{}' (known: {})", path.string(), name, known_names(robots, &RobotSpec::name)));
+}
+
+Site load_site(const std::filesystem::path& path) {
+  const YAML::Node root = yaml::load_file(path);
+  const yaml::Reader r(path);
+  if (!root.IsDefined() || root.IsNull()) throw Error(fmt::format("{}: the file is empty", path.string()));
+  r.expect_map(root, "site file", {"robots", "objects"});
+  Site site;
+  site.path = path;
+  if (const YAML::Node robots = root["robots"]; robots.IsDefined() && !robots.IsNull()) {
+    if (!robots.IsMap()) r.fail(robots, "robots", "expected a map: name -> { sensor: { xyz, rpy } }");
+    for (const auto& kv : robots) {
+      const std::string name = kv.first.Scalar();
+      check_name(r, kv.first, "robots", name);
+      site.robots.push_back(parse_robot(r, name, kv.second));
+    }
+  }
+  const YAML::Node objects = r.required(root, "objects");
+  if (!objects.IsSequence() || objects.size() == 0) r.fail(objects, "objects", "expected a non-empty list of objects");
+  for (const auto& node : objects) {
+    ObjectSpec o = parse_object(r, node);
+    if (site.find_object(o.id)) r.fail(node["id"], "id", fmt::format("object '{}' is defined twice", o.id));
+    site.objects.push_back(std::move(o));
+  }
+  return site;
+}
+
+std::string area_fingerprint(const ObjectSpec& o) {
+  // Quantised to 0.1 mm / 0.01 deg, so that re-typing a site file with the same numbers keeps it.
+  const auto q = [](double v, double unit) { return static_cast<long long>(std::llround(v / unit)); };
+  const Eigen::Vector3d& c = o.area.center;
+  const Eigen::Vector3d& s = o.area.size;
+  const Eigen::Vector3d& a = o.area.rpy_deg;
+  const std::string canon = fmt::format("grid={}x{}x{};min_points={};center={},{},{};size={},{},{};rpy={},{},{}",
+                                        o.grid.nx, o.grid.ny, o.grid.nz, o.min_points, q(c.x(), 1e-4),
+                                        q(c.y(), 1e-4), q(c.z(), 1e-4), q(s.x(), 1e-4), q(s.y(), 1e-4),
+                                        q(s.z(), 1e-4), q(a.x(), 1e-2), q(a.y(), 1e-2), q(a.z(), 1e-2));
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a: stable across builds and platforms
+  for (unsigned char ch : canon) {
+    h ^= ch;
+    h *= 1099511628211ULL;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+}  // namespace cbostm

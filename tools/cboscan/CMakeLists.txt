@@ -1,0 +1,13 @@
+# cboscan: a thin CLI over libcbostm, one file per subcommand.
+add_executable(cboscan
+  main.cpp
+  classify_command.cpp
+  record_command.cpp
+  eval_command.cpp
+  metrics_command.cpp
+  synth_command.cpp
+  cli_common.cpp
+)
+target_link_libraries(cboscan PRIVATE cbostm::cbostm CLI11::CLI11 fmt::fmt)
+cbostm_target_options(cboscan)
+install(TARGETS cboscan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,164 @@
+// cboscan eval: record templates from train/, classify test/, score per model (chapter 5 tables).
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "progress.hpp"
+
+#include <cbostm/atomic_file.hpp>
+#include <cbostm/classifier.hpp>
+#include <cbostm/dataset.hpp>
+#include <cbostm/io.hpp>
+#include <cbostm/metrics.hpp>
+#include <cbostm/occupancy.hpp>
+#include <cbostm/recorder.hpp>
+#include <cbostm/report.hpp>
+
+#include <fmt/core.h>
+
+#include <atomic>
+#include <exception>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+namespace cboscan {
+namespace {
+
+struct EvalOptions {
+  std::string dataset;
+  std::string templates;
+  std::string out;
+  bool json = false;
+  unsigned jobs = 0;
+};
+
+// Runs fn(i) for i in [0, n) on `jobs` threads; the first exception is rethrown here.
+template <typename Fn>
+void parallel_for(std::size_t n, unsigned jobs, Fn&& fn) {
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        fn(i);
+      } catch (...) {
+        const std::lock_guard lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = n;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (unsigned t = 1; t < jobs; ++t) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+std::string relative_to(const std::filesystem::path& p, const std::filesystem::path& base) {
+  return std::filesystem::relative(p, base).generic_string();
+}
+
+void run(const EvalOptions& o) {
+  const std::filesystem::path dataset = o.dataset;
+  const cbostm::Site site = cbostm::load_site(dataset / "site.yaml");
+  const unsigned jobs = o.jobs ? o.jobs : std::max(1U, std::thread::hardware_concurrency());
+  const auto test = cbostm::list_split(dataset, "test", site);
+  if (test.empty()) throw cbostm::Error(fmt::format("{}: no frames under test/<object>/<label>/", dataset.string()));
+
+  // Templates: the given store, or recorded from train/ now.
+  std::vector<cbostm::Template> templates;
+  if (!o.templates.empty()) {
+    cbostm::TemplateStore store(o.templates);
+    store.refresh(site);
+    templates = store.all();
+  } else {
+    const auto train = cbostm::list_split(dataset, "train", site);
+    if (train.empty()) throw cbostm::Error(fmt::format("{}: no frames under train/ and no --templates", dataset.string()));
+    templates.resize(train.size());
+    const std::string now = utc_now_iso8601();
+    ProgressBar bar(train.size(), "recording");
+    std::mutex bar_mutex;
+    parallel_for(train.size(), jobs, [&](std::size_t i) {
+      const cbostm::Frame frame = cbostm::read_frame(train[i].file);
+      templates[i] = cbostm::record_template(frame, frame.W_T_S, site.object(train[i].object_id), train[i].label, "", now);
+      templates[i].source = relative_to(train[i].file, dataset);
+      const std::lock_guard lock(bar_mutex);
+      bar.tick(templates[i].source);
+    });
+    bar.finish();
+  }
+
+  std::map<std::string, std::vector<const cbostm::Template*>> by_object;
+  for (const auto& t : templates) by_object[t.object_id].push_back(&t);
+  std::map<std::string, double> thresholds;
+  for (const auto& obj : site.objects) {
+    double t = 0.0;
+    if (obj.reject_below.kind == cbostm::RejectRule::Kind::fixed) t = obj.reject_below.threshold;
+    if (obj.reject_below.kind == cbostm::RejectRule::Kind::automatic) {
+      const auto a = cbostm::auto_reject_threshold(obj, by_object[obj.id]);
+      if (!a) fmt::print(stderr, "cboscan: warning: {}: reject_below auto needs two templates of one label; no rejection\n", obj.id);
+      t = a.value_or(0.0);
+    }
+    thresholds[obj.id] = t;
+  }
+  for (const auto& item : test)
+    if (by_object[item.object_id].empty())
+      throw cbostm::Error(fmt::format("{}: no templates for object {}", dataset.string(), item.object_id));
+
+  std::vector<cbostm::Prediction> predictions(test.size());
+  ProgressBar bar(test.size(), "classifying");
+  std::mutex bar_mutex;
+  parallel_for(test.size(), jobs, [&](std::size_t i) {
+    const cbostm::ObjectSpec& obj = site.object(test[i].object_id);
+    const cbostm::Frame frame = cbostm::read_frame(test[i].file);
+    const auto occ = cbostm::count_area_occupancy(frame.points, frame.W_T_S, obj.area, obj.grid);
+    const auto c = cbostm::classify_signature(cbostm::signature_from_counts(occ.counts, obj.min_points),
+                                              occ.points_in_area, obj, by_object[obj.id], thresholds[obj.id]);
+    predictions[i] = {relative_to(test[i].file, dataset), obj.id, obj.model, test[i].label, c.label, c.score};
+    const std::lock_guard lock(bar_mutex);
+    bar.tick(predictions[i].file);
+  });
+  bar.finish();
+
+  std::map<std::string, std::vector<std::string>> label_order;
+  for (const auto& obj : site.objects) {
+    auto& labels = label_order[obj.model];
+    for (const auto& l : obj.labels)
+      if (std::find(labels.begin(), labels.end(), l) == labels.end()) labels.push_back(l);
+  }
+  const cbostm::MetricsReport report = cbostm::compute_metrics(predictions, label_order);
+  for (const auto& w : report.warnings) fmt::print(stderr, "cboscan: warning: {}\n", w);
+  if (o.json) {
+    fmt::print("{}\n", cbostm::metrics_json(report));
+  } else {
+    fmt::print("{} templates, {} test frames\n\n{}", templates.size(), test.size(), cbostm::metrics_tables(report));
+  }
+  if (!o.out.empty()) {
+    const std::filesystem::path out = o.out;
+    if (o.templates.empty()) {
+      const cbostm::TemplateStore store(out / "templates");
+      for (const auto& t : templates) (void)store.add(t);
+    }
+    cbostm::write_predictions_csv(out / "predictions.csv", predictions);
+    cbostm::write_file_atomically(out / "metrics.json", cbostm::metrics_json(report) + "\n");
+    cbostm::write_report(out, report, {"cbostm evaluation", dataset.string(), "cboscan eval " + o.dataset, utc_now_iso8601()});
+    if (!o.json) fmt::print("\nwrote {}/predictions.csv, metrics.json, report.md\n", out.string());
+  }
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  auto opts = std::make_shared<EvalOptions>();
+  CLI::App* cmd = app.add_subcommand("eval", "Record templates from DATASET/train, classify DATASET/test and score them");
+  cmd->add_option("dataset", opts->dataset, "Dataset folder (site.yaml, train/, test/)")->required();
+  cmd->add_option("--templates", opts->templates, "Use this template store instead of recording from train/");
+  cmd->add_option("--out", opts->out, "Write predictions.csv, metrics.json, report.md (+ SVG charts) and templates/ here");
+  cmd->add_flag("--json", opts->json, "Print the metrics as JSON");
+  cmd->add_option("--jobs", opts->jobs, "Worker threads (default: all cores)");
+  cmd->callback([opts] { run(*opts); });
+}
+
+}  // namespace cboscan
