@@ -1,1 +1,2 @@
-# Tests of this part: cbostm_add_test(NAME files...)
+cbostm_add_test(test_cli test_cli.cpp)
+add_dependencies(test_cli cboscan)

@@ -1,1 +1,8 @@
-# Tests of this part: cbostm_add_test(NAME files...)
+cbostm_add_test(test_core
+  test_pose.cpp
+  test_signature.cpp
+  test_occupancy.cpp
+  test_site.cpp
+  test_templates.cpp
+  test_classifier.cpp
+)

@@ -1,0 +1,132 @@
+// Spatial template matching end to end on organised 640x480 frames with noise, missing returns and
+// a robot that never stops in exactly the same place.
+#include <cbostm/classifier.hpp>
+#include <cbostm/error.hpp>
+#include <cbostm/occupancy.hpp>
+#include <cbostm/recorder.hpp>
+
+#include "temp_dir.hpp"
+#include "test_frames.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace {
+
+using cbostm::test::Box;
+using cbostm::test::TempDir;
+
+const char* kSite = R"(objects:
+  - id: ext_1
+    model: extinguisher
+    area: { center: [2.85, 0.0, 0.8], size: [0.6, 0.6, 1.2] }
+    grid: [7, 5, 10]
+    labels: [present, missing, obstructed]
+    reject_below: auto
+    on_reject: obstructed
+)";
+
+std::vector<Box> scene(const std::string& state) {
+  std::vector<Box> boxes = {{{3.0, -3.0, 0.0}, {3.1, 3.0, 3.0}},  // wall
+                            {{-1, -3, -0.1}, {4, 3, 0.0}}};       // floor
+  if (state == "present") boxes.push_back({{2.84, -0.08, 0.45}, {3.0, 0.08, 1.05}});  // extinguisher body
+  if (state == "obstructed") boxes.push_back({{2.6, -0.35, 0.0}, {2.95, 0.35, 0.9}});  // a box in front
+  return boxes;
+}
+
+// A frame from a stop near the planned one: a few cm and a degree or two off.
+cbostm::Frame frame_of(const std::string& state, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> cm(0.0, 0.02);
+  std::normal_distribution<double> yaw(0.0, 0.02);
+  const Eigen::Vector3d eye(0.8 + cm(rng), 0.1 + cm(rng), 1.0);
+  const Eigen::Vector3d target(3.0, 0.1 + 2.2 * yaw(rng), 0.8);
+  return cbostm::test::render_boxes(scene(state), cbostm::test::look_at(eye, target), {}, seed);
+}
+
+class Classifier : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    site_ = cbostm::load_site(dir_.write("site.yaml", kSite));
+    for (const std::string label : {"present", "missing"})
+      for (std::uint64_t i = 0; i < 6; ++i) {
+        const auto f = frame_of(label, 100 + i + (label == "missing" ? 50 : 0));
+        templates_.push_back(cbostm::record_template(f, f.W_T_S, site_.objects[0], label, "r1", "2026-12-12T00:00:00Z"));
+      }
+    for (const auto& t : templates_) pointers_.push_back(&t);
+  }
+  cbostm::Classification classify(const cbostm::Frame& f, double threshold) {
+    const auto occ = cbostm::count_area_occupancy(f.points, f.W_T_S, site_.objects[0].area, site_.objects[0].grid);
+    return cbostm::classify_signature(cbostm::signature_from_counts(occ.counts, 1), occ.points_in_area, site_.objects[0],
+                                      pointers_, threshold);
+  }
+  TempDir dir_;
+  cbostm::Site site_;
+  std::vector<cbostm::Template> templates_;
+  std::vector<const cbostm::Template*> pointers_;
+};
+
+TEST_F(Classifier, RecognisesKnownStatesFromNewStops) {
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    for (const std::string label : {"present", "missing"}) {
+      const auto c = classify(frame_of(label, 1000 + seed), 0.0);
+      EXPECT_EQ(c.label, label) << "seed " << seed << " score " << c.score << " runner-up " << c.runner_up;
+      EXPECT_FALSE(c.rejected);
+      EXPECT_GT(c.score, c.runner_up_score);
+      EXPECT_EQ(c.runner_up, label == "present" ? "missing" : "present");
+      EXPECT_GT(c.points, 1000U);
+    }
+  }
+}
+
+TEST_F(Classifier, AutoThresholdRejectsAnObstructionButNotTheKnownStates) {
+  const auto threshold = cbostm::auto_reject_threshold(site_.objects[0], pointers_);
+  ASSERT_TRUE(threshold.has_value());
+  EXPECT_GT(*threshold, 0.5);
+  EXPECT_LT(*threshold, 1.0);
+  int obstructed = 0, known_rejected = 0;
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    obstructed += classify(frame_of("obstructed", 2000 + seed), *threshold).label == "obstructed";
+    known_rejected += classify(frame_of("present", 3000 + seed), *threshold).rejected;
+    known_rejected += classify(frame_of("missing", 4000 + seed), *threshold).rejected;
+  }
+  EXPECT_GE(obstructed, 7);
+  EXPECT_LE(known_rejected, 1);
+}
+
+TEST_F(Classifier, ScoresAreTheSeedsAgreementFraction) {
+  const auto f = frame_of("present", 5);
+  const auto c = classify(f, 0.0);
+  double best = 0.0;
+  for (const auto* t : pointers_)
+    if (t->label == "present")
+      best = std::max(best, static_cast<double>(cbostm::agreeing_bits(c.signature, t->bits)) / 350.0);
+  EXPECT_DOUBLE_EQ(c.score, best);
+  EXPECT_DOUBLE_EQ(cbostm::match_score(c.signature, c.signature, cbostm::Scoring::jaccard), 1.0);
+}
+
+TEST_F(Classifier, WithoutTemplatesItSaysSo) {
+  const auto f = frame_of("present", 6);
+  EXPECT_THROW((void)cbostm::classify_signature(cbostm::Signature(350), 0, site_.objects[0], {}, 0.0), cbostm::Error);
+  EXPECT_FALSE(cbostm::auto_reject_threshold(site_.objects[0], {pointers_[0]}).has_value());
+}
+
+TEST_F(Classifier, SiteClassifierSkipsObjectsOutOfViewAndRereadsTheStore) {
+  cbostm::TemplateStore store(dir_ / "templates");
+  for (const auto& t : templates_) (void)store.add(t);
+  cbostm::SiteClassifier sc(site_, store);
+  EXPECT_GT(sc.threshold("ext_1"), 0.5);
+  const auto looking_away = cbostm::test::render_boxes(scene("present"), cbostm::test::look_at({0.8, 0, 1}, {0.8, -3, 1}), {}, 9);
+  EXPECT_TRUE(sc.classify(looking_away, looking_away.W_T_S).empty());
+  const auto f = frame_of("present", 10);
+  auto results = sc.classify(f, f.W_T_S);
+  ASSERT_EQ(results.size(), 1U);
+  EXPECT_EQ(results[0].label, "present");
+  // A template recorded while running is picked up on the next refresh.
+  (void)store.add(templates_[0]);
+  sc.refresh();
+  EXPECT_EQ(store.all().size(), templates_.size() + 1);
+}
+
+}  // namespace

@@ -1,0 +1,143 @@
+#include <cbostm/error.hpp>
+#include <cbostm/site.hpp>
+
+#include "temp_dir.hpp"
+
+#include <gtest/gtest.h>
+
+namespace {
+
+using cbostm::test::TempDir;
+
+const char* kValidSite = R"(robots:
+  r1: { sensor: { xyz: [0.15, 0.0, 1.05], rpy: [-90, 0, -90] } }
+  r2: { sensor: { xyz: [0.12, 0.01, 1.02], rpy: [-90, 0, -90] } }
+objects:
+  - id: door_101
+    model: door
+    area: { center: [4.0, 2.0, 1.05], size: [1.3, 1.3, 2.1], rpy: [0, 0, 90] }
+    grid: [7, 5, 10]
+    labels: [closed, open_22.5, open_45, open_67.5, open_90]
+    min_points: 2
+    reject_below: auto
+    on_reject: unknown
+  - id: ext_1
+    model: extinguisher
+    area: { center: [1.0, -2.0, 0.8], size: [0.6, 0.5, 1.0] }
+    grid: [7, 5, 10]
+    labels: [present, missing, obstructed]
+    reject_below: 0.9
+    on_reject: obstructed
+    score: jaccard
+)";
+
+// The message of the error that loading `text` raises.
+std::string load_error(const std::string& text) {
+  TempDir dir;
+  const auto path = dir.write("site.yaml", text);
+  try {
+    (void)cbostm::load_site(path);
+  } catch (const cbostm::Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(Site, LoadsTheDocumentedSchema) {
+  TempDir dir;
+  const cbostm::Site site = cbostm::load_site(dir.write("site.yaml", kValidSite));
+  ASSERT_EQ(site.objects.size(), 2U);
+  ASSERT_EQ(site.robots.size(), 2U);
+  const auto& door = site.object("door_101");
+  EXPECT_EQ(door.model, "door");
+  EXPECT_EQ(door.grid, (cbostm::GridShape{7, 5, 10}));
+  EXPECT_EQ(door.labels.size(), 5U);
+  EXPECT_EQ(door.min_points, 2U);
+  EXPECT_EQ(door.reject_below.kind, cbostm::RejectRule::Kind::automatic);
+  EXPECT_DOUBLE_EQ(door.area.rpy_deg.z(), 90.0);
+  EXPECT_EQ(door.line, 5);
+  const auto& ext = site.object("ext_1");
+  EXPECT_EQ(ext.reject_below.kind, cbostm::RejectRule::Kind::fixed);
+  EXPECT_DOUBLE_EQ(ext.reject_below.threshold, 0.9);
+  EXPECT_EQ(ext.on_reject, "obstructed");
+  EXPECT_EQ(ext.scoring, cbostm::Scoring::jaccard);
+  EXPECT_EQ(ext.area.rpy_deg, Eigen::Vector3d::Zero());
+  // rpy [-90, 0, -90] puts the optical z axis (forward) along the base's x axis.
+  const Eigen::Isometry3d R_T_S = site.robot("r1").R_T_S;
+  EXPECT_TRUE((R_T_S.linear() * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitX(), 1e-12));
+  EXPECT_TRUE((R_T_S.linear() * Eigen::Vector3d::UnitY()).isApprox(-Eigen::Vector3d::UnitZ(), 1e-12));
+}
+
+TEST(Site, ErrorsNameFileLineAndKey) {
+  struct Case {
+    std::string from, to, expect;
+  };
+  const std::vector<Case> cases = {
+      {"    min_points: 2", "    min_pionts: 2", ":10: min_pionts: unknown key"},
+      {"    model: door\n", "", "model: missing"},
+      {"grid: [7, 5, 10]\n    labels: [closed", "grid: [7, 5]\n    labels: [closed", ":8: grid: expected [nx, ny, nz]"},
+      {"grid: [7, 5, 10]\n    labels: [closed", "grid: [7, 0, 10]\n    labels: [closed", ":8: grid: each count"},
+      {"size: [1.3, 1.3, 2.1]", "size: [1.3, -1, 2.1]", ":7: area.size"},
+      {"center: [4.0, 2.0, 1.05]", "center: [4.0, two, 1.05]", ":7: center: expected a number, found 'two'"},
+      {"reject_below: 0.9", "reject_below: 1.5", ":18: reject_below: 1.5 is outside [0, 1]"},
+      {"on_reject: obstructed", "on_reject: blocked", ":19: on_reject: 'blocked' is not one of the labels"},
+      {"score: jaccard", "score: hamming", ":20: score: 'hamming' is not agreement or jaccard"},
+      {"id: ext_1", "id: door_101", "object 'door_101' is defined twice"},
+      {"labels: [present, missing, obstructed]", "labels: [present, present]", "label 'present' appears twice"},
+      {"labels: [present, missing, obstructed]", "labels: present", ":17: labels: expected a non-empty list"},
+      {"id: ext_1", "id: ext/1", "'ext/1' is not a valid name"},
+      {"rpy: [-90, 0, -90] } }\n  r2", "rpy: [-90, 0] } }\n  r2", ":2: rpy: expected a list of 3 numbers"},
+      {"    grid: [7, 5, 10]\n    labels: [closed", "    grid: [7, 5, 10\n    labels: [closed", "YAML syntax"},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = load_error(replaced(kValidSite, c.from, c.to));
+    EXPECT_NE(msg.find("site.yaml"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << msg;
+  }
+}
+
+TEST(Site, EmptyOrMissingFileIsAnError) {
+  EXPECT_NE(load_error("").find("empty"), std::string::npos);
+  EXPECT_NE(load_error("objects: []\n").find("non-empty list"), std::string::npos);
+  EXPECT_THROW((void)cbostm::load_site("/nonexistent/site.yaml"), cbostm::Error);
+}
+
+TEST(Site, UnknownObjectAndRobotListTheKnownOnes) {
+  TempDir dir;
+  const cbostm::Site site = cbostm::load_site(dir.write("site.yaml", kValidSite));
+  try {
+    (void)site.object("door_102");
+    FAIL();
+  } catch (const cbostm::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("door_101, ext_1"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)site.robot("r9"), cbostm::Error);
+}
+
+TEST(Site, FingerprintFollowsAreaGridAndMinPoints) {
+  TempDir dir;
+  const cbostm::Site site = cbostm::load_site(dir.write("site.yaml", kValidSite));
+  cbostm::ObjectSpec door = site.object("door_101");
+  const std::string base = cbostm::area_fingerprint(door);
+  EXPECT_EQ(base.size(), 16U);
+  door.labels.push_back("open_100");  // labels do not change what a signature means
+  EXPECT_EQ(cbostm::area_fingerprint(door), base);
+  door.area.center.x() += 1e-6;  // below the quantisation
+  EXPECT_EQ(cbostm::area_fingerprint(door), base);
+  door.area.center.x() += 0.01;
+  EXPECT_NE(cbostm::area_fingerprint(door), base);
+  door = site.object("door_101");
+  door.grid.nz = 11;
+  EXPECT_NE(cbostm::area_fingerprint(door), base);
+  door = site.object("door_101");
+  door.min_points = 3;
+  EXPECT_NE(cbostm::area_fingerprint(door), base);
+}
+
+}  // namespace
