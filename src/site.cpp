@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <set>
 
 namespace cbostm {
@@ -60,9 +61,55 @@ GridShape parse_grid(const yaml::Reader& r, const YAML::Node& node) {
   return {static_cast<int>(n[0]), static_cast<int>(n[1]), static_cast<int>(n[2])};
 }
 
+TimeWindow parse_window(const yaml::Reader& r, const YAML::Node& node) {
+  const std::string text = r.as_string(node, "during");
+  int h1 = 0, m1 = 0, h2 = 0, m2 = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d:%d-%d:%d%c", &h1, &m1, &h2, &m2, &tail) != 4 || h1 < 0 || h1 > 24 || h2 < 0 ||
+      h2 > 24 || m1 < 0 || m1 > 59 || m2 < 0 || m2 > 59 || (h1 == 24 && m1) || (h2 == 24 && m2))
+    r.fail(node, "during", fmt::format("'{}' is not a time window like \"20:00-07:00\"", text));
+  return {h1 * 60 + m1, h2 * 60 + m2};
+}
+
+Expectation parse_expect(const yaml::Reader& r, const YAML::Node& node, const ObjectSpec& o) {
+  r.expect_map(node, "expect", {"state", "during", "position_tolerance", "rotation_tolerance", "confirm"});
+  Expectation e;
+  if (const YAML::Node st = node["state"]; st.IsDefined()) {
+    if (st.IsSequence()) e.states = r.strings(node, "state");
+    else e.states.push_back(r.as_string(st, "state"));
+    std::set<std::string> known;
+    for (const auto& l : o.labels) known.insert(o.state_of(l));
+    known.insert(o.on_reject);
+    for (const auto& s : e.states)
+      if (!known.count(s)) r.fail(st, "expect.state", fmt::format("'{}' is not a state of {}", s, o.id));
+  }
+  if (const YAML::Node d = node["during"]; d.IsDefined()) {
+    if (d.IsSequence()) {
+      for (const auto& w : d) e.during.push_back(parse_window(r, w));
+    } else {
+      e.during.push_back(parse_window(r, d));
+    }
+  }
+  if (node["position_tolerance"].IsDefined()) {
+    e.position_tolerance = r.number(node, "position_tolerance");
+    if (*e.position_tolerance <= 0.0) r.fail(node["position_tolerance"], "position_tolerance", "must be > 0 (metres)");
+  }
+  if (node["rotation_tolerance"].IsDefined()) {
+    e.rotation_tolerance = r.number(node, "rotation_tolerance");
+    if (*e.rotation_tolerance <= 0.0 || *e.rotation_tolerance > 180.0)
+      r.fail(node["rotation_tolerance"], "rotation_tolerance", "must be in (0, 180] degrees");
+  }
+  if (node["confirm"].IsDefined()) {
+    const long c = r.integer(node, "confirm");
+    if (c < 1 || c > 1000) r.fail(node["confirm"], "confirm", "must be in 1..1000");
+    e.confirm = static_cast<int>(c);
+  }
+  return e;
+}
+
 ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
   r.expect_map(node, "object", {"id", "model", "area", "grid", "labels", "min_points", "min_area_points",
-                                "reject_below", "on_reject", "score"});
+                                "reject_below", "on_reject", "score", "states", "expect"});
   ObjectSpec o;
   o.line = r.line(node);
   o.id = r.string(node, "id");
@@ -110,6 +157,17 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
     else if (s == "jaccard") o.scoring = Scoring::jaccard;
     else r.fail(node["score"], "score", fmt::format("'{}' is not agreement or jaccard", s));
   }
+  if (const YAML::Node st = node["states"]; st.IsDefined()) {
+    if (!st.IsMap()) r.fail(st, "states", "expected a map label -> state, e.g. { open_45: open }");
+    for (const auto& kv : st) {
+      const std::string label = kv.first.Scalar();
+      if (!o.has_label(label)) r.fail(kv.first, "states", fmt::format("'{}' is not one of the labels", label));
+      const std::string state = r.as_string(kv.second, "states");
+      check_name(r, kv.second, "states", state);
+      o.states[label] = state;
+    }
+  }
+  if (const YAML::Node ex = node["expect"]; ex.IsDefined()) o.expect = parse_expect(r, ex, o);
   return o;
 }
 
@@ -126,6 +184,11 @@ const char* to_string(Scoring s) { return s == Scoring::jaccard ? "jaccard" : "a
 
 bool ObjectSpec::has_label(const std::string& label) const {
   return std::find(labels.begin(), labels.end(), label) != labels.end();
+}
+
+std::string ObjectSpec::state_of(const std::string& label) const {
+  const auto it = states.find(label);
+  return it == states.end() ? label : it->second;
 }
 
 const ObjectSpec* Site::find_object(const std::string& id) const {

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,25 @@ struct RobotSpec {
   Eigen::Isometry3d R_T_S = Eigen::Isometry3d::Identity();  // sensor pose on the robot base
 };
 
+// A local time window "HH:MM-HH:MM", minutes since midnight; may cross midnight (start > end).
+struct TimeWindow {
+  int start_minute = 0;
+  int end_minute = 0;
+  [[nodiscard]] bool contains(int minute_of_day) const {
+    return start_minute <= end_minute ? (minute_of_day >= start_minute && minute_of_day < end_minute)
+                                      : (minute_of_day >= start_minute || minute_of_day < end_minute);
+  }
+};
+
+// What the anomaly detector expects of an object (site file key `expect`).
+struct Expectation {
+  std::vector<std::string> states;          // allowed states; empty = any state
+  std::vector<TimeWindow> during;           // when the expectation holds; empty = always
+  std::optional<double> position_tolerance;  // [m] beyond it the object has moved
+  std::optional<double> rotation_tolerance;  // [deg] beyond it the object has turned
+  int confirm = 2;                           // consecutive observations to raise or clear an alert
+};
+
 struct ObjectSpec {
   std::string id;
   std::string model;  // metrics are aggregated per model
@@ -41,9 +61,13 @@ struct ObjectSpec {
   RejectRule reject_below;
   std::string on_reject = "unknown";  // a label of `labels`, or "unknown"
   Scoring scoring = Scoring::agreement;
+  // The object state estimator: label -> state (site file key `states`); a label not listed is its own state.
+  std::map<std::string, std::string> states;
+  std::optional<Expectation> expect;
   int line = 0;  // where the object starts in the site file, for messages
 
   [[nodiscard]] bool has_label(const std::string& label) const;
+  [[nodiscard]] std::string state_of(const std::string& label) const;
 };
 
 struct Site {

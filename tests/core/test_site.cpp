@@ -141,3 +141,61 @@ TEST(Site, FingerprintFollowsAreaGridAndMinPoints) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Site, ExpectationsAndStates) {
+  cbostm::test::TempDir dir;
+  const auto path = dir.write("site.yaml", R"(objects:
+  - id: door_1
+    model: door
+    area: { center: [0, 0, 1], size: [1, 1, 2] }
+    grid: [7, 5, 10]
+    labels: [closed, open_45, open_90]
+    states: { open_45: open, open_90: open }
+    expect:
+      state: closed
+      during: ["20:00-07:00", "12:00-12:30"]
+      position_tolerance: 0.10
+      rotation_tolerance: 10
+      confirm: 3
+)");
+  const auto site = cbostm::load_site(path);
+  const auto& d = site.objects[0];
+  EXPECT_EQ(d.state_of("open_45"), "open");
+  EXPECT_EQ(d.state_of("closed"), "closed");
+  ASSERT_TRUE(d.expect.has_value());
+  EXPECT_EQ(d.expect->states, std::vector<std::string>{"closed"});
+  ASSERT_EQ(d.expect->during.size(), 2U);
+  EXPECT_TRUE(d.expect->during[0].contains(23 * 60));
+  EXPECT_TRUE(d.expect->during[0].contains(6 * 60 + 59));
+  EXPECT_FALSE(d.expect->during[0].contains(7 * 60));
+  EXPECT_FALSE(d.expect->during[0].contains(12 * 60));
+  EXPECT_TRUE(d.expect->during[1].contains(12 * 60 + 10));
+  EXPECT_DOUBLE_EQ(*d.expect->position_tolerance, 0.10);
+  EXPECT_EQ(d.expect->confirm, 3);
+
+  std::string text = R"(objects:
+  - id: door_1
+    model: door
+    area: { center: [0, 0, 1], size: [1, 1, 2] }
+    grid: [7, 5, 10]
+    labels: [closed, open_45]
+    expect: { state: ajar, during: "25:00-07:00" }
+)";
+  try {
+    (void)cbostm::load_site(dir.write("bad.yaml", text));
+    FAIL();
+  } catch (const cbostm::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:7: expect.state: 'ajar' is not a state"), std::string::npos) << e.what();
+  }
+  text.replace(text.find("ajar"), 4, "open_45");
+  try {
+    (void)cbostm::load_site(dir.write("bad.yaml", text));
+    FAIL();
+  } catch (const cbostm::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("during: '25:00-07:00' is not a time window"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
