@@ -109,7 +109,7 @@ Expectation parse_expect(const yaml::Reader& r, const YAML::Node& node, const Ob
 
 ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
   r.expect_map(node, "object", {"id", "model", "area", "grid", "labels", "min_points", "min_area_points",
-                                "reject_below", "on_reject", "score", "states", "expect"});
+                                "reject_below", "on_reject", "score", "states", "expect", "hinge"});
   ObjectSpec o;
   o.line = r.line(node);
   o.id = r.string(node, "id");
@@ -168,6 +168,15 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
     }
   }
   if (const YAML::Node ex = node["expect"]; ex.IsDefined()) o.expect = parse_expect(r, ex, o);
+  if (const YAML::Node h = node["hinge"]; h.IsDefined()) {
+    r.expect_map(h, "hinge", {"point", "axis"});
+    Hinge hinge;
+    hinge.point = r.vec3(h, "point");
+    hinge.axis = r.vec3(h, "axis");
+    if (hinge.axis.norm() < 1e-9) r.fail(h["axis"], "hinge.axis", "must not be zero");
+    hinge.axis.normalize();
+    o.hinge = hinge;
+  }
   return o;
 }
 

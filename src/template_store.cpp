@@ -71,7 +71,7 @@ Template read_template_file(const std::filesystem::path& path) {
   const yaml::Reader r(path);
   if (!root.IsDefined() || root.IsNull()) throw Error(fmt::format("{}: the template file is empty", path.string()));
   r.expect_map(root, "template", {"format", "object", "label", "robot", "grid", "fingerprint", "source", "recorded_at",
-                                  "points", "occupied", "bits"});
+                                  "points", "occupied", "bits", "reference"});
   if (const std::string f = r.string(root, "format"); f != kFormat)
     r.fail(root["format"], "format", fmt::format("'{}' is not {} (re-record the template)", f, kFormat));
   Template t;
@@ -96,6 +96,10 @@ Template read_template_file(const std::filesystem::path& path) {
     t.points = static_cast<std::size_t>(p);
   }
   t.bits = parse_bits(r, r.required(root, "bits"), t.grid);
+  if (root["reference"].IsDefined()) {
+    const std::filesystem::path ref = r.string(root, "reference");
+    t.reference = ref.is_absolute() ? ref : path.parent_path() / ref;
+  }
   if (root["occupied"].IsDefined() && static_cast<std::size_t>(r.integer(root, "occupied")) != t.bits.count())
     r.fail(root["occupied"], "occupied", fmt::format("says {} but bits hold {} occupied cells (file damaged?)",
                                                      r.integer(root, "occupied"), t.bits.count()));
@@ -117,6 +121,10 @@ void write_template_file(const std::filesystem::path& path, const Template& t) {
   std::replace(source.begin(), source.end(), '"', '\'');
   text += fmt::format("source: \"{}\"\nrecorded_at: \"{}\"\n", source, t.recorded_at);
   text += fmt::format("points: {}\noccupied: {}\n", t.points, t.bits.count());
+  if (!t.reference.empty()) {
+    const auto rel = t.reference.parent_path() == path.parent_path() ? t.reference.filename() : t.reference;
+    text += fmt::format("reference: \"{}\"\n", rel.string());
+  }
   text += "# one line per z layer, bottom first; in each, rows y = 0.. separated by spaces, x from left to right\n";
   text += "bits:\n" + format_bits(t.bits, t.grid);
   write_file_atomically(path, text);

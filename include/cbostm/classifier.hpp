@@ -10,6 +10,14 @@
 
 namespace cbostm {
 
+// Where the object is and how it is turned, when a pose estimator ran (see pose issue).
+struct PoseEstimate {
+  Eigen::Isometry3d W_T_O = Eigen::Isometry3d::Identity();
+  double fitness = 0.0;                // share of points explained by the reference, in [0, 1]
+  double rmse = 0.0;                   // [m] of the inliers
+  std::optional<double> angle_deg;     // opening angle about the hinge, for hinged objects
+};
+
 struct Classification {
   std::string object_id;
   std::string model;
@@ -22,6 +30,7 @@ struct Classification {
   double threshold = 0.0;      // the reject threshold in force
   std::size_t points = 0;      // points in the area
   Signature signature;
+  std::optional<PoseEstimate> pose;
 };
 
 // Score of signature `s` against template bits `t` (same size) under `scoring`, in [0, 1].

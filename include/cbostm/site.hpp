@@ -49,6 +49,12 @@ struct Expectation {
   int confirm = 2;                           // consecutive observations to raise or clear an alert
 };
 
+// A hinged object (door leaf, window sash) turns about this axis; its opening angle is measured about it.
+struct Hinge {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // [m] a point on the axis, world frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit direction, world frame; opening is positive about it
+};
+
 struct ObjectSpec {
   std::string id;
   std::string model;  // metrics are aggregated per model
@@ -64,6 +70,7 @@ struct ObjectSpec {
   // The object state estimator: label -> state (site file key `states`); a label not listed is its own state.
   std::map<std::string, std::string> states;
   std::optional<Expectation> expect;
+  std::optional<Hinge> hinge;
   int line = 0;  // where the object starts in the site file, for messages
 
   [[nodiscard]] bool has_label(const std::string& label) const;

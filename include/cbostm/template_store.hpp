@@ -24,6 +24,9 @@ struct Template {
   std::string recorded_at;  // ISO 8601, UTC
   std::size_t points = 0;   // points in the area when recorded
   Signature bits;
+  // Optional reference cloud of the object for pose estimation: a PCD of the cropped points in the
+  // world frame, stored beside the template file (relative path in the file, absolute here).
+  std::filesystem::path reference;
   std::filesystem::path file;  // where it is stored (empty until stored)
 };
 
