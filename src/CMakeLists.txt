@@ -20,6 +20,9 @@ target_sources(cbostm PRIVATE
 add_subdirectory(io)
 add_subdirectory(eval)
 add_subdirectory(synth)
+add_subdirectory(pose)
+add_subdirectory(map)
+add_subdirectory(peers)
 
 target_include_directories(cbostm PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

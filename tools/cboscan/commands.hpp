@@ -10,5 +10,8 @@ void add_record_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_metrics_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
+void add_patrol_command(CLI::App& app);
+void add_map_command(CLI::App& app);
+void add_peers_command(CLI::App& app);
 
 }  // namespace cboscan

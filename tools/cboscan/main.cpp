@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   cboscan::add_eval_command(app);
   cboscan::add_metrics_command(app);
   cboscan::add_synth_command(app);
+  cboscan::add_patrol_command(app);
+  cboscan::add_map_command(app);
+  cboscan::add_peers_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

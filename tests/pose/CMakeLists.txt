@@ -1,0 +1,1 @@
+# Tests of this part: cbostm_add_test(NAME files...)
