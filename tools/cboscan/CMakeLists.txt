@@ -5,7 +5,11 @@ add_executable(cboscan
   record_command.cpp
   eval_command.cpp
   metrics_command.cpp
+  progress.cpp
   synth_command.cpp
+  patrol_command.cpp
+  map_command.cpp
+  peers_command.cpp
   cli_common.cpp
 )
 target_link_libraries(cboscan PRIVATE cbostm::cbostm CLI11::CLI11 fmt::fmt)

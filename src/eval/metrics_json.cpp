@@ -1,0 +1,48 @@
+// metrics.json: the figures of a MetricsReport keyed by model and label (schema in docs/metrics.md).
+#include <cbostm/json.hpp>
+#include <cbostm/metrics.hpp>
+
+namespace cbostm {
+
+std::string metrics_json(const MetricsReport& report) {
+  JsonWriter w;
+  w.begin_object().key("models").begin_object();
+  for (const ModelMetrics& m : report.models) {
+    w.key(m.model).begin_object();
+    w.key("labels").begin_array();
+    for (const auto& label : m.labels) w.value(label);
+    w.end_array();
+    w.key("confusion").begin_array();
+    for (const auto& row : m.confusion) {
+      w.begin_array();
+      for (std::size_t count : row) w.value(count);
+      w.end_array();
+    }
+    w.end_array();
+    w.key("support").value(m.support);
+    w.key("accuracy").value(m.accuracy);
+    w.key("precision").value(m.precision);
+    w.key("recall").value(m.recall);
+    w.key("f1").value(m.f1);
+    w.key("per_label").begin_object();
+    for (const LabelMetrics& l : m.per_label) {
+      w.key(l.label).begin_object();
+      w.key("accuracy").value(l.accuracy);
+      w.key("precision").value(l.precision);
+      w.key("recall").value(l.recall);
+      w.key("f1").value(l.f1);
+      w.key("support").value(l.support);
+      w.end_object();
+    }
+    w.end_object();
+    w.end_object();
+  }
+  w.end_object();
+  w.key("warnings").begin_array();
+  for (const auto& warning : report.warnings) w.value(warning);
+  w.end_array();
+  w.end_object();
+  return w.str();
+}
+
+}  // namespace cbostm

@@ -1,0 +1,13 @@
+#pragma once
+// The tables of a MetricsReport, shared by the terminal text and the Markdown report.
+#include <cbostm/metrics.hpp>
+
+#include "eval/table.hpp"
+
+namespace cbostm::eval {
+
+[[nodiscard]] Table confusion_table(const ModelMetrics& m);   // rows true, columns predicted
+[[nodiscard]] Table per_label_table(const ModelMetrics& m);   // Label | Accuracy (%) | ... | Support
+[[nodiscard]] Table summary_table(const MetricsReport& report);  // Model | Accuracy (%) | ... | Support
+
+}  // namespace cbostm::eval
