@@ -1,0 +1,44 @@
+#pragma once
+// The header of a PCD file, parsed and checked by us before PCL sees the file, so that a bad
+// header is refused with the line and key that are wrong (PCL only prints a console warning).
+#include <Eigen/Geometry>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cbostm::io {
+
+enum class PcdData { ascii, binary, binary_compressed };
+
+struct PcdField {
+  std::string name;
+  unsigned size = 4;        // bytes of one element: 1, 2, 4 or 8
+  char type = 'F';          // 'I', 'U' or 'F' (upper case)
+  unsigned count = 1;       // elements per point
+  std::size_t offset = 0;   // byte offset inside one binary point
+};
+
+struct PcdHeader {
+  std::vector<PcdField> fields;
+  std::uint32_t width = 0;
+  std::uint32_t height = 1;
+  std::uint64_t points = 0;
+  // VIEWPOINT tx ty tz qw qx qy qz as a pose; identity when the file has none (PCD v0.5/0.6).
+  Eigen::Isometry3d viewpoint = Eigen::Isometry3d::Identity();
+  PcdData data = PcdData::ascii;
+  std::size_t point_step = 0;    // sum of size * count over the fields
+  std::size_t data_offset = 0;   // first byte after the DATA line
+  int data_line = 0;             // 1-based line number of the DATA line
+  std::size_t x = 0, y = 0, z = 0;  // indices into fields
+  // Values per ascii data line (sum of COUNT).
+  [[nodiscard]] std::size_t values_per_point() const;
+};
+
+// Parses the header at the start of `text` (the first bytes of the file). `name` is used in
+// messages: "<name>: header line N: KEY: what is wrong". Throws cbostm::Error.
+[[nodiscard]] PcdHeader parse_pcd_header(std::string_view text, const std::string& name);
+
+}  // namespace cbostm::io
