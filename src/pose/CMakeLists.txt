@@ -1,3 +1,11 @@
 # Sources of this part are added to the cbostm library target.
 target_sources(cbostm PRIVATE
+  normals.cpp
+  point_to_plane.cpp
+  pose_angles.cpp
+  pose_estimator.cpp
+  pose_reference.cpp
+  rotation_hypotheses.cpp
+  surface_lookup.cpp
+  voxel_thin.cpp
 )

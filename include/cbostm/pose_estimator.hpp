@@ -1,0 +1,96 @@
+#pragma once
+// The complete pose of an object (W_T_O: xyz and roll, pitch, yaw) from its cropped points: a
+// coarse search over rotation hypotheses, then robust point-to-plane ICP against the reference.
+// Deterministic: the same input gives the same pose. Method and measurements in docs/pose.md.
+#include <cbostm/classifier.hpp>
+#include <cbostm/pose_reference.hpp>
+#include <cbostm/site.hpp>
+
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cbostm {
+
+enum class RotationSearch {
+  full,     // orientations spread over all of SO(3), plus yaw turns of the reference's orientation
+  yaw,      // turns of the reference's orientation about the world z axis only (upright objects)
+  nearby,   // the reference's orientation only (tracking small changes)
+};
+
+// A hinged leaf: the pose is searched only as a turn of the closed reference about the hinge.
+struct HingeConstraint {
+  Hinge hinge;            // world frame, as in the site file
+  double min_deg = -5.0;  // searched range of the opening angle
+  double max_deg = 95.0;
+  double step_deg = 5.0;  // spacing of the starting angles
+};
+
+struct PoseOptions {
+  double voxel = 0.01;               // [m] the crop is thinned to one point per voxel first
+  std::size_t min_points = 50;       // fewer points left after thinning: "no pose"
+  RotationSearch search = RotationSearch::full;
+  int full_hypotheses = 72;          // orientations for RotationSearch::full (before yaw turns)
+  double yaw_step_deg = 30.0;        // spacing of the yaw turns
+  std::size_t coarse_points = 96;    // points scored per hypothesis in the coarse search
+  int coarse_iterations = 6;         // ICP steps per hypothesis before scoring
+  int keep = 4;                      // best hypotheses refined fully
+  int iterations = 30;               // ICP steps of the refinement (it stops earlier when converged)
+  double max_correspondence = 0.10;  // [m] first refinement step; halves down to `inlier_distance`
+  double inlier_distance = 0.03;     // [m] a point within it of the reference counts as explained
+  double min_fitness = 0.5;          // below it: "no pose"
+  std::optional<HingeConstraint> hinge;
+};
+
+struct PoseResult {
+  std::optional<PoseEstimate> pose;  // nullopt = no pose; `reason` says why
+  std::string reason;                // empty when there is a pose
+  std::size_t points = 0;            // after thinning
+  double converged_step = 0.0;       // [m] last ICP update of the chosen hypothesis
+  // The equally good poses of a symmetric reference, the reported one first (size 1 if none).
+  std::vector<Eigen::Isometry3d> equivalent;
+  [[nodiscard]] bool ok() const { return pose.has_value(); }
+};
+
+// Prepares a reference once (its nearest-surface lookup) for many estimates; keep one per template.
+class PoseEstimator {
+ public:
+  // Throws cbostm::Error when the reference has fewer than 10 points or bad options.
+  explicit PoseEstimator(PoseReference reference, PoseOptions options = {});
+  ~PoseEstimator();
+  PoseEstimator(PoseEstimator&&) noexcept;
+  PoseEstimator& operator=(PoseEstimator&&) noexcept;
+
+  // `world_points`: the object's cropped points (crop_to_area), world frame; NaN points are skipped.
+  // With options.hinge, angle_deg of the estimate is set (0 = the reference's pose).
+  [[nodiscard]] PoseResult estimate(const std::vector<Eigen::Vector3f>& world_points) const;
+  [[nodiscard]] const PoseReference& reference() const;
+  [[nodiscard]] const PoseOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One-off: builds a PoseEstimator and runs it (the lookup costs a few ms; reuse one for many frames).
+[[nodiscard]] PoseResult estimate_pose(const std::vector<Eigen::Vector3f>& world_points, const PoseReference& reference,
+                                       const PoseOptions& options = {});
+
+// Opening angle [deg] of a hinged leaf: the turn from W_T_O_closed to W_T_O about hinge.axis
+// (positive about the axis, as in the site file), in (-180, 180]. Any tilt off the axis is ignored.
+[[nodiscard]] double hinge_angle_deg(const Eigen::Isometry3d& W_T_O, const Eigen::Isometry3d& W_T_O_closed,
+                                     const Hinge& hinge);
+
+// How far an estimate is from the truth, for evaluation: position error [m] of the origin and the
+// angle of R_est^-1 * R_true [deg], the least over the truth's symmetric equivalents (W_T_O_true * S).
+struct PoseError {
+  double position_m = 0.0;
+  double rotation_deg = 0.0;
+};
+[[nodiscard]] PoseError pose_error(const Eigen::Isometry3d& W_T_O_est, const Eigen::Isometry3d& W_T_O_true,
+                                   const std::vector<Eigen::Isometry3d>& symmetries = {});
+
+}  // namespace cbostm

@@ -1,0 +1,241 @@
+#include "normals.hpp"
+#include "point_to_plane.hpp"
+#include "rotation_hypotheses.hpp"
+#include "surface_lookup.hpp"
+#include "voxel_thin.hpp"
+
+#include <cbostm/error.hpp>
+#include <cbostm/pose.hpp>
+#include <cbostm/pose_estimator.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+
+namespace cbostm {
+namespace {
+
+using pose_detail::PreparedReference;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kLookupCell = 0.01;       // [m] nearest-surface grid
+constexpr double kNormalRadius = 0.03;     // [m] for references without normals
+constexpr double kConvergedMetres = 2e-3;  // last update below these: converged
+constexpr double kConvergedRadians = 2e-3;
+
+void check_options(const PoseOptions& o) {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw Error(fmt::format("pose options: {} = {} must be positive", name, v));
+  };
+  positive(o.voxel, "voxel");
+  positive(o.max_correspondence, "max_correspondence");
+  positive(o.inlier_distance, "inlier_distance");
+  positive(o.yaw_step_deg, "yaw_step_deg");
+  if (o.full_hypotheses < 1 || o.keep < 1 || o.iterations < 1 || o.coarse_iterations < 0 || o.coarse_points < 6)
+    throw Error("pose options: full_hypotheses, keep and iterations must be >= 1, coarse_points >= 6");
+  if (!(o.min_fitness >= 0.0 && o.min_fitness <= 1.0))
+    throw Error(fmt::format("pose options: min_fitness = {} is not in [0, 1]", o.min_fitness));
+  if (o.hinge) {
+    if (!(o.hinge->hinge.axis.norm() > 0.0)) throw Error("pose options: hinge axis has zero length");
+    positive(o.hinge->step_deg, "hinge.step_deg");
+    if (!(o.hinge->max_deg >= o.hinge->min_deg))
+      throw Error(fmt::format("pose options: hinge range [{}, {}] is empty", o.hinge->min_deg, o.hinge->max_deg));
+  }
+}
+
+// One starting point of the search and where it ends up.
+struct Candidate {
+  Eigen::Isometry3d O_T_W = Eigen::Isometry3d::Identity();
+  double theta = 0.0;  // [rad] hinge mode
+  pose_detail::Fit fit;
+  pose_detail::Step last;
+};
+
+}  // namespace
+
+struct PoseEstimator::Impl {
+  PoseReference reference;
+  PoseOptions options;
+  PreparedReference prepared;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // of the reference, in O
+  pose_detail::HingeModel hinge;
+
+  static PreparedReference prepare(const PoseReference& ref, const PoseOptions& options) {
+    std::vector<Eigen::Vector3d> points, normals;
+    if (ref.normals.empty()) {
+      // Recorded clouds are dense and noisy: thin them, then estimate normals.
+      points = pose_detail::voxel_thin(ref.points, std::min(options.voxel, kLookupCell) / 2.0);
+      normals = pose_detail::estimate_normals(points, kNormalRadius);
+    } else {
+      if (ref.normals.size() != ref.points.size())
+        throw Error(fmt::format("pose reference {}: {} normals for {} points", ref.source, ref.normals.size(),
+                                ref.points.size()));
+      for (std::size_t i = 0; i < ref.points.size(); ++i) {
+        if (!ref.points[i].allFinite() || !ref.normals[i].allFinite() || ref.normals[i].norm() == 0.0f) continue;
+        points.push_back(ref.points[i].cast<double>());
+        normals.push_back(ref.normals[i].cast<double>().normalized());
+      }
+    }
+    if (points.size() < 10)
+      throw Error(fmt::format("pose reference {}: {} usable points; need at least 10", ref.source, points.size()));
+    pose_detail::SurfaceLookup lookup(points, kLookupCell, options.max_correspondence + 0.05);
+    return PreparedReference{std::move(points), std::move(normals), std::move(lookup)};
+  }
+
+  Impl(PoseReference ref, PoseOptions opt)
+      : reference(std::move(ref)), options(opt), prepared((check_options(options), prepare(reference, options))) {
+    for (const auto& p : prepared.points) centroid += p;
+    centroid /= static_cast<double>(prepared.points.size());
+    if (options.hinge) {
+      hinge.point = options.hinge->hinge.point;
+      hinge.axis = options.hinge->hinge.axis.normalized();
+      hinge.W_T_O0 = reference.W_T_O;
+    }
+  }
+
+  std::vector<Candidate> starts(const Eigen::Vector3d& observed_centroid) const {
+    std::vector<Candidate> out;
+    if (options.hinge) {
+      for (double a = options.hinge->min_deg; a <= options.hinge->max_deg + 1e-9; a += options.hinge->step_deg) {
+        Candidate c;
+        c.theta = a * kDeg;
+        out.push_back(c);
+      }
+      return out;
+    }
+    const Eigen::Matrix3d R_ref = reference.W_T_O.linear();
+    std::vector<Eigen::Matrix3d> rotations;
+    if (options.search == RotationSearch::nearby) rotations = {R_ref};
+    else rotations = pose_detail::yaw_turns(R_ref, options.yaw_step_deg);
+    if (options.search == RotationSearch::full)
+      for (const auto& R : pose_detail::spread_rotations(options.full_hypotheses)) rotations.push_back(R);
+    for (const Eigen::Matrix3d& R : rotations) {
+      // Centroids matched: the view shows the near side only, which the first ICP steps correct.
+      Eigen::Isometry3d W_T_O = Eigen::Isometry3d::Identity();
+      W_T_O.linear() = R;
+      W_T_O.translation() = observed_centroid - R * centroid;
+      Candidate c;
+      c.O_T_W = W_T_O.inverse();
+      out.push_back(c);
+    }
+    return out;
+  }
+
+  pose_detail::Step step(const std::vector<Eigen::Vector3d>& pts, Candidate& c, double max_dist) const {
+    const double huber = options.inlier_distance / 2.0;
+    if (options.hinge) {
+      const pose_detail::Step s = pose_detail::step_hinge(prepared, pts, hinge, c.theta, max_dist, huber);
+      c.O_T_W = hinge.W_T_O(c.theta).inverse();
+      return s;
+    }
+    return pose_detail::step_free(prepared, pts, c.O_T_W, max_dist, huber);
+  }
+
+  void refine(const std::vector<Eigen::Vector3d>& pts, Candidate& c) const {
+    double max_dist = options.max_correspondence;
+    for (int it = 0; it < options.iterations; ++it) {
+      c.last = step(pts, c, max_dist);
+      const bool at_final = max_dist <= options.inlier_distance * 1.0001;
+      if (at_final && c.last.translation < kConvergedMetres / 10 && c.last.rotation < kConvergedRadians / 10) break;
+      max_dist = std::max(options.inlier_distance, max_dist * 0.7);
+    }
+    c.fit = pose_detail::evaluate_fit(prepared, pts, c.O_T_W, options.inlier_distance);
+  }
+
+  static bool same_pose(const Candidate& a, const Candidate& b) {
+    const Eigen::Isometry3d D = a.O_T_W * b.O_T_W.inverse();
+    return D.translation().norm() < 0.02 && Eigen::AngleAxisd(D.linear()).angle() < 3.0 * kDeg;
+  }
+
+  PoseResult estimate(const std::vector<Eigen::Vector3f>& world_points) const {
+    PoseResult result;
+    const std::vector<Eigen::Vector3d> pts = pose_detail::voxel_thin(world_points, options.voxel);
+    result.points = pts.size();
+    if (pts.size() < options.min_points) {
+      result.reason = fmt::format("too few points: {} after thinning to {:.3f} m voxels, need {}", pts.size(),
+                                  options.voxel, options.min_points);
+      return result;
+    }
+    Eigen::Vector3d c_obs = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) c_obs += p;
+    c_obs /= static_cast<double>(pts.size());
+
+    // Coarse: a few ICP steps from every start on a strided subset, scored by the truncated distance.
+    std::vector<Eigen::Vector3d> subset;
+    const std::size_t stride = std::max<std::size_t>(1, pts.size() / options.coarse_points);
+    for (std::size_t i = 0; i < pts.size(); i += stride) subset.push_back(pts[i]);
+    std::vector<Candidate> cands = starts(c_obs);
+    for (Candidate& c : cands) {
+      double max_dist = options.max_correspondence;
+      for (int it = 0; it < options.coarse_iterations; ++it) {
+        step(subset, c, max_dist);
+        max_dist = std::max(options.inlier_distance, max_dist * 0.8);
+      }
+      c.fit = pose_detail::evaluate_fit(prepared, subset, c.O_T_W, options.inlier_distance);
+    }
+    std::stable_sort(cands.begin(), cands.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.fit.score < b.fit.score; });
+
+    // Fine: the best distinct starts on all points; the lowest truncated distance wins.
+    std::vector<Candidate> kept;
+    for (const Candidate& c : cands) {
+      if (static_cast<int>(kept.size()) >= options.keep) break;
+      if (std::none_of(kept.begin(), kept.end(), [&](const Candidate& k) { return same_pose(k, c); }))
+        kept.push_back(c);
+    }
+    for (Candidate& c : kept) refine(pts, c);
+    const Candidate best = *std::min_element(kept.begin(), kept.end(), [](const Candidate& a, const Candidate& b) {
+      return a.fit.score < b.fit.score;
+    });
+    result.converged_step = best.last.translation;
+
+    if (best.last.translation > kConvergedMetres || best.last.rotation > kConvergedRadians) {
+      result.reason = fmt::format("did not converge: last step {:.1f} mm, {:.2f} deg after {} iterations",
+                                  best.last.translation * 1e3, best.last.rotation / kDeg, options.iterations);
+      return result;
+    }
+    if (best.fit.fitness < options.min_fitness) {
+      result.reason = fmt::format("fitness too low: {:.2f} of {} points within {:.3f} m of the reference, need {:.2f}",
+                                  best.fit.fitness, pts.size(), options.inlier_distance, options.min_fitness);
+      return result;
+    }
+
+    // Symmetric reference: report the equivalent pose whose rotation is nearest the reference's.
+    const Eigen::Isometry3d W_T_O = best.O_T_W.inverse();
+    std::vector<Eigen::Isometry3d> equivalent = {W_T_O};
+    if (!options.hinge)
+      for (const Eigen::Isometry3d& S : reference.symmetries) equivalent.push_back(W_T_O * S);
+    const Eigen::Matrix3d R_ref = reference.W_T_O.linear();
+    std::stable_sort(equivalent.begin(), equivalent.end(), [&](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+      return rotation_angle_deg(R_ref, a.linear()) < rotation_angle_deg(R_ref, b.linear()) - 1e-9;
+    });
+    PoseEstimate pose;
+    pose.W_T_O = equivalent.front();
+    pose.fitness = best.fit.fitness;
+    pose.rmse = best.fit.rmse;
+    if (options.hinge) pose.angle_deg = best.theta / kDeg;
+    result.pose = pose;
+    result.equivalent = std::move(equivalent);
+    return result;
+  }
+};
+
+PoseEstimator::PoseEstimator(PoseReference reference, PoseOptions options)
+    : impl_(std::make_unique<Impl>(std::move(reference), options)) {}
+PoseEstimator::~PoseEstimator() = default;
+PoseEstimator::PoseEstimator(PoseEstimator&&) noexcept = default;
+PoseEstimator& PoseEstimator::operator=(PoseEstimator&&) noexcept = default;
+
+PoseResult PoseEstimator::estimate(const std::vector<Eigen::Vector3f>& world_points) const {
+  return impl_->estimate(world_points);
+}
+const PoseReference& PoseEstimator::reference() const { return impl_->reference; }
+const PoseOptions& PoseEstimator::options() const { return impl_->options; }
+
+PoseResult estimate_pose(const std::vector<Eigen::Vector3f>& world_points, const PoseReference& reference,
+                         const PoseOptions& options) {
+  return PoseEstimator(reference, options).estimate(world_points);
+}
+
+}  // namespace cbostm
