@@ -1,0 +1,153 @@
+#include <cbostm/synth/dataset.hpp>
+
+#include <cbostm/atomic_file.hpp>
+#include <cbostm/error.hpp>
+#include <cbostm/io.hpp>
+#include <cbostm/pose.hpp>
+#include <cbostm/synth/preview.hpp>
+
+#include "dataset_io.hpp"
+#include "seed.hpp"
+
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+
+namespace cbostm::synth {
+namespace detail {
+
+void prepare_output(const std::filesystem::path& out, bool force) {
+  namespace fs = std::filesystem;
+  if (out.empty()) throw Error("synth: --out: no output directory given");
+  std::error_code ec;
+  if (fs::exists(out, ec)) {
+    if (!fs::is_directory(out, ec)) throw Error(fmt::format("{}: exists and is not a directory", out.string()));
+    if (!fs::is_empty(out, ec) && !force)
+      throw Error(fmt::format("{}: directory is not empty (use --force to write into it)", out.string()));
+  }
+  fs::create_directories(out, ec);
+  if (ec) throw Error(fmt::format("{}: cannot create directory: {}", out.string(), ec.message()));
+}
+
+void write_frame(const std::filesystem::path& dir, const std::string& name, const SynthFrame& frame) {
+  write_pcd(dir / (name + ".pcd"), frame.frame, PcdEncoding::binary_compressed);
+  write_file_atomically(dir / (name + ".truth.yaml"), truth_yaml(frame.truth));
+}
+
+std::uint64_t text_hash(std::string_view s) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (char c : s) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
+  return h;
+}
+
+std::string describe(const SensorModel& s, const World& world) {
+  std::string y = "sensor:\n";
+  y += fmt::format("  width: {}\n  height: {}\n  fov_h_deg: {}\n  fov_v_deg: {}\n", s.width, s.height, s.fov_h_deg,
+                   s.fov_v_deg);
+  y += fmt::format("  min_range: {}\n  max_range: {}\n  baseline: {}\n  projector_offset: {}\n  subpixel: {}\n",
+                   s.min_range, s.max_range, s.baseline, s.projector_offset, s.subpixel);
+  y += fmt::format("  noise_k: {}\n  noise_scale: {}\n  depth_unit: {}\n", s.noise_k, s.noise_scale, s.depth_unit);
+  y += fmt::format("  signal_lo: {}\n  signal_hi: {}\n  max_incidence_deg: {}\n", s.signal_lo, s.signal_hi,
+                   s.max_incidence_deg);
+  y += fmt::format("  edge_jump: {}\n  edge_dropout: {}\n  edge_flying: {}\n  thin_px: {}\n  missing: {}\n", s.edge_jump,
+                   s.edge_dropout, s.edge_flying, s.thin_px, s.missing);
+  const PoseNoise& n = world.noise;
+  y += fmt::format(
+      "pose_noise: {{ stop_xy: {}, stop_yaw_deg: {}, localisation_xy: {}, localisation_yaw_deg: {}, "
+      "extrinsic_xyz: {}, extrinsic_rpy_deg: {} }}\n",
+      n.stop_xy, n.stop_yaw_deg, n.localisation_xy, n.localisation_yaw_deg, n.extrinsic_xyz, n.extrinsic_rpy_deg);
+  y += "true_sensor_mounts:  # R_T_S the frames were rendered with; site.yaml holds the nominal one\n";
+  for (const auto& r : world.robots) {
+    const Eigen::Vector3d t = r.R_T_S_true.translation();
+    const Eigen::Vector3d rpy = rpy_deg_from_rotation(r.R_T_S_true.linear());
+    y += fmt::format("  {}: {{ xyz: [{:.4f}, {:.4f}, {:.4f}], rpy: [{:.3f}, {:.3f}, {:.3f}] }}\n", r.name, t.x(), t.y(),
+                     t.z(), rpy.x(), rpy.y(), rpy.z());
+  }
+  return y;
+}
+
+}  // namespace detail
+
+DatasetSummary write_dataset(const DatasetOptions& o) {
+  if (o.train < 0 || o.train > 100000) throw Error(fmt::format("synth: --train: {} is not in 0..100000", o.train));
+  if (o.test < 0 || o.test > 100000) throw Error(fmt::format("synth: --test: {} is not in 0..100000", o.test));
+  o.sensor.validate();
+  const World world = standard_world(o.scenes, o.robots, o.seed, o.noise);
+  detail::prepare_output(o.out, o.force);
+  write_file_atomically(o.out / "site.yaml", site_yaml(world));
+
+  DatasetSummary summary;
+  summary.objects = world.objects.size();
+  summary.robots = o.robots;
+  std::size_t counter = 0;  // generation order, in every frame name
+  for (const Split split : {Split::train, Split::test}) {
+    const char* split_name = split == Split::train ? "train" : "test";
+    const int count = split == Split::train ? o.train : o.test;
+    for (const ObjectSetup& object : world.objects) {
+      for (const std::string& label : object.labels) {
+        if (split == Split::train && label == "obstructed") continue;  // inferred by elimination
+        const std::filesystem::path dir = o.out / split_name / object.id / label;
+        const std::uint64_t stream = mix_seed(o.seed, detail::text_hash(fmt::format("{}/{}/{}", split_name, object.id, label)));
+        for (int i = 0; i < count; ++i, ++counter) {
+          FrameRequest req;
+          req.object = object.id;
+          req.label = label;
+          req.robot = world.robots[static_cast<std::size_t>(i) % world.robots.size()].name;
+          req.seed = mix_seed(stream, static_cast<std::uint64_t>(i));
+          req.split = split;
+          req.stamp = o.start_stamp + 2.0 * static_cast<double>(counter);
+          req.sensor = o.sensor;
+          req.person_probability = o.person_probability;
+          req.clutter_probability = o.clutter_probability;
+          detail::write_frame(dir, fmt::format("{}_{:06d}", req.robot, counter), render_object_frame(world, req));
+          ++(split == Split::train ? summary.train_frames : summary.test_frames);
+        }
+      }
+    }
+  }
+
+  if (o.preview) {
+    // One clean view per state (and per occluder), from r1 at the planned stop.
+    for (const ObjectSetup& object : world.objects) {
+      for (const std::string& label : object.labels) {
+        const bool obstructed = label == "obstructed";
+        for (const char* occluder : {"box", "bin", "chair", "person"}) {
+          FrameRequest req;
+          req.object = object.id;
+          req.label = label;
+          req.robot = world.robots.front().name;
+          req.seed = mix_seed(o.seed, detail::text_hash(fmt::format("preview/{}/{}/{}", object.id, label, occluder)));
+          req.sensor = o.sensor;
+          req.person_probability = 0.0;
+          req.clutter_probability = 0.0;
+          std::string name = fmt::format("{}_{}", object.id, label);
+          if (obstructed) {
+            std::mt19937_64 rng(req.seed);
+            ObjectState state = sample_state(object, label, Split::test, rng);
+            state.occluder = occluder;
+            req.state = state;
+            name += std::string("_") + occluder;
+          } else if (object.model == Model::door) {  // exactly at the label's angle
+            std::mt19937_64 rng(req.seed);
+            ObjectState state = sample_state(object, label, Split::train, rng);
+            state.angle_deg = label == "closed" ? 0.0 : std::stod(label.substr(5));
+            state.W_T_O = door_leaf_pose(object.W_T_F, state.angle_deg, DoorGeometry{.hinge_left = object.hinge_left});
+            req.state = state;
+          }
+          write_depth_png(o.out / "preview" / (name + ".png"), render_object_frame(world, req).frame, -1.0);
+          ++summary.previews;
+          if (!obstructed) break;
+        }
+      }
+    }
+  }
+
+  std::string info = fmt::format(
+      "# How this dataset was made (cboscan synth). Frames: <robot>_<n>.pcd, n in generation order.\n"
+      "seed: {}\ntrain_per_label: {}\ntest_per_label: {}\nscenes: [{}]\nrobots: {}\n"
+      "person_probability: {}\nclutter_probability: {}\n",
+      o.seed, o.train, o.test, fmt::join(o.scenes, ", "), o.robots, o.person_probability, o.clutter_probability);
+  write_file_atomically(o.out / "synth.yaml", info + detail::describe(o.sensor, world));
+  return summary;
+}
+
+}  // namespace cbostm::synth

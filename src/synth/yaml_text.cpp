@@ -1,0 +1,76 @@
+// The YAML the simulator writes: site.yaml and the truth sidecars. Written as text, in the exact
+// schema the site loader and the evaluation read.
+#include <cbostm/synth/world.hpp>
+
+#include <cbostm/pose.hpp>
+
+#include <fmt/core.h>
+
+#include <cmath>
+
+namespace cbostm::synth {
+namespace {
+
+// Short numbers without "-0".
+std::string num(double x, int decimals = 4) {
+  std::string s = fmt::format("{:.{}f}", x, decimals);
+  while (s.find('.') != std::string::npos && (s.back() == '0' || s.back() == '.')) {
+    const bool dot = s.back() == '.';
+    s.pop_back();
+    if (dot) break;
+  }
+  if (s == "-0") s = "0";
+  return s;
+}
+
+std::string vec(const Eigen::Vector3d& v, int decimals = 4) {
+  return fmt::format("[{}, {}, {}]", num(v.x(), decimals), num(v.y(), decimals), num(v.z(), decimals));
+}
+
+std::string pose(const Eigen::Isometry3d& T) {
+  return fmt::format("{{ xyz: {}, rpy: {} }}", vec(T.translation()), vec(rpy_deg_from_rotation(T.linear()), 3));
+}
+
+std::string list(const std::vector<std::string>& items) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + items[i];
+  return s + "]";
+}
+
+}  // namespace
+
+std::string site_yaml(const World& world) {
+  std::string y =
+      "# Written by `cboscan synth`: a simulated hall patrolled by robots with Orbbec Astra cameras.\n"
+      "# Sensor poses are the NOMINAL mounts (xyz m, rpy deg, R = Rz*Ry*Rx); each robot's real mount\n"
+      "# differs by a small fixed bias, as on real robots.\n"
+      "robots:\n";
+  for (const auto& r : world.robots) y += fmt::format("  {}: {{ sensor: {} }}\n", r.name, pose(r.R_T_S_nominal));
+  y += "objects:\n";
+  for (const auto& o : world.objects) {
+    y += fmt::format("  - id: {}\n    model: {}\n", o.id, to_string(o.model));
+    y += fmt::format("    area: {{ center: {}, size: {}, rpy: {} }}\n", vec(o.area.center), vec(o.area.size),
+                     vec(o.area.rpy_deg, 3));
+    y += fmt::format("    grid: [{}, {}, {}]\n", o.grid.nx, o.grid.ny, o.grid.nz);
+    y += fmt::format("    labels: {}\n", list(o.labels));
+    if (o.model == Model::extinguisher) y += "    reject_below: auto\n    on_reject: obstructed\n";
+  }
+  return y;
+}
+
+std::string truth_yaml(const FrameTruth& t) {
+  const ObjectState& s = t.state;
+  std::string y = fmt::format("object: {}\nmodel: {}\nlabel: {}\nrobot: {}\nstamp: {:.3f}\n", t.object, t.model, s.label,
+                              t.robot, t.stamp);
+  y += fmt::format("base_pose: {}\nsensor_pose: {}\n", pose(t.base_pose), pose(t.sensor_pose));
+  if (t.model == "door") y += fmt::format("angle: {}\n", num(s.angle_deg, 3));
+  if (t.model == "window")
+    y += fmt::format("sashes: {{ left: {{ open: {}, angle: {} }}, right: {{ open: {}, angle: {} }} }}\n",
+                     s.left.open ? "true" : "false", num(s.left.open ? s.left.angle_deg : 0.0, 3),
+                     s.right.open ? "true" : "false", num(s.right.open ? s.right.angle_deg : 0.0, 3));
+  if (s.W_T_O) y += fmt::format("pose: {}\n", pose(*s.W_T_O));
+  if (!s.occluder.empty()) y += fmt::format("occluder: {}\n", s.occluder);
+  return y;
+}
+
+}  // namespace cbostm::synth
