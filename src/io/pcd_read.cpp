@@ -6,8 +6,8 @@
 #include "io/cloud_xyz.hpp"
 #include "io/pcd_header.hpp"
 #include "io/pcl_quiet.hpp"
-#include "io/scratch_buffer.hpp"
 #include "io/readers.hpp"
+#include "io/scratch_buffer.hpp"
 
 #include <fmt/core.h>
 #include <pcl/io/lzf.h>
@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <charconv>
 #include <cstring>
 #include <fstream>
@@ -47,8 +48,8 @@ bool is_number(std::string_view s) {
   return (ec == std::errc() || ec == std::errc::result_out_of_range) && p == s.data() + s.size();
 }
 
-// PCL's ascii reader stops quietly at the end of the file, and throws std::out_of_range on a
-// short line, so every point line is counted and checked here first.
+// PCL's ascii reader reports a missing line only on its console and reads a short line as zeros
+// after a warning, so every point line is counted and checked here first.
 void check_ascii(const std::string& text, const PcdHeader& h, const std::string& name) {
   const std::size_t per_point = h.values_per_point();
   std::array<std::size_t, 3> col{};

@@ -1,3 +1,4 @@
+// read_ply: our header scan for the checks and messages, then PCL's PLYReader into a blob.
 #include <cbostm/error.hpp>
 
 #include "io/cloud_xyz.hpp"
@@ -8,6 +9,7 @@
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cstring>
 #include <fstream>

@@ -80,6 +80,9 @@ TEST_P(WriteRoundTrip, UnorganisedAndEmptyFrames) {
   const Frame e = read_frame(t / "e.pcd");
   EXPECT_EQ(e.size(), 0u);
   EXPECT_EQ(e.width, 0u);
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  EXPECT_EQ(pcl::io::loadPCDFile((t / "e.pcd").string(), cloud), 0);
+  EXPECT_TRUE(cloud.empty());
 }
 
 TEST_P(WriteRoundTrip, OverwritesAnExistingFileWhole) {
