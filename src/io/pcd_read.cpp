@@ -150,8 +150,10 @@ void decode_compressed(const PcdHeader& h, std::uintmax_t file_size, const std::
                             "per point = {}",
                             name, uncompressed, h.points, h.point_step, need));
   }
-  // LZF never grows data by more than a few percent; a larger figure is a corrupt header.
-  if (compressed == 0 || compressed > need + need / 16 + 64) {
+  // LZF never grows data by more than a few percent, nor shrinks it more than 88:1 (3 bytes per
+  // 264-byte back-reference); a figure outside that is a corrupt header, and must not make us
+  // allocate gigabytes for a small file.
+  if (compressed == 0 || compressed > need + need / 16 + 64 || std::uint64_t{compressed} * 100 < need) {
     throw Error(fmt::format("{}: data: binary_compressed header says {} compressed bytes for {} uncompressed "
                             "(corrupt header)",
                             name, compressed, need));

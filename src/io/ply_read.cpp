@@ -151,6 +151,14 @@ Frame read_ply(const std::filesystem::path& path, std::uintmax_t file_size) {
                               it->second));
     }
   }
+  // PCL allocates the whole vertex blob up front, so a count the file cannot hold (each ascii
+  // value takes at least two characters) is refused before PCL sees it.
+  const std::uint64_t body = file_size > h.body_offset ? file_size - h.body_offset : 0;
+  const std::uint64_t least = vertex->count * (h.format == "ascii" ? 2 * vertex->properties.size() : vertex->stride);
+  if (least > body) {
+    throw Error(fmt::format("{}: data: {} vertices cannot fit in the {} bytes after the header (file truncated?)",
+                            name, vertex->count, body));
+  }
   if (h.format != "ascii" && fixed_before && !vertex->has_list) {
     const std::uint64_t need = h.body_offset + bytes_before + vertex->count * vertex->stride;
     if (file_size < need) {

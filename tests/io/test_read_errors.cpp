@@ -213,6 +213,11 @@ TEST(ReadErrors, CorruptCompressedPayloadIsRefused) {
   std::memcpy(bytes.data() + body - 4, &wrong, 4);
   spit(t / "c.pcd", bytes);
   EXPECT_HAS(error_of(t / "c.pcd"), "header says 12345 uncompressed bytes");
+  // A huge cloud claimed by a tiny file: refused before anything is allocated.
+  spit(t / "big.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 300000000\nHEIGHT 1\n"
+                      "POINTS 300000000\nDATA binary_compressed\n" +
+                          std::string("\x10\x00\x00\x00\x00\xa4\x93\xd6", 8) + std::string(16, '\0'));
+  EXPECT_HAS(error_of(t / "big.pcd"), "compressed bytes for 3600000000 uncompressed (corrupt header)");
 }
 
 TEST(ReadErrors, AsciiDataMistakes) {
@@ -236,6 +241,9 @@ TEST(ReadErrors, PlyMistakes) {
   EXPECT_HAS(error_of(t / "intx.ply"), "vertex property 'x' is int");
   spit(t / "fewer.ply", head + "property float z\nend_header\n1 2 3\n");
   EXPECT_HAS(error_of(t / "fewer.ply"), "fewer.ply");
+  spit(t / "huge.ply", "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
+                       "property float z\nend_header\n1 2 3\n");
+  EXPECT_HAS(error_of(t / "huge.ply"), "4000000000 vertices cannot fit");
   spit(t / "noend.ply", head + "property float z\n1 2 3\n");
   EXPECT_HAS(error_of(t / "noend.ply"), "header line 7: unknown keyword '1'");
 }

@@ -8,6 +8,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <csignal>
+#include <sys/resource.h>
 #include <unistd.h>
 
 namespace cbostm::test {
@@ -139,6 +141,27 @@ TEST(WriteFailure, ReadOnlyDirectory) {
   if (::access((t / "ro").c_str(), W_OK) == 0) GTEST_SKIP() << "running with rights that ignore directory modes";
   write_error(t / "ro/frame.pcd", noisy_frame(4, 3, 0.0, 1));
   EXPECT_TRUE(fs::is_empty(t / "ro"));
+}
+
+// A write that fails half-way (the file-size limit stands in for a full disk, and works even
+// for root): the old file stays as it was and no temp file is left.
+TEST(WriteFailure, DiskFullHalfWayLeavesTheOldFile) {
+  TempDir t;
+  const Frame small = noisy_frame(4, 3, 0.0, 1);
+  write_pcd(t / "f.pcd", small, PcdEncoding::binary);
+  const std::string before = slurp(t / "f.pcd");
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  void (*old_handler)(int) = std::signal(SIGXFSZ, SIG_IGN);
+  rlimit lim = old;
+  lim.rlim_cur = 64 * 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &lim), 0);
+  const std::string e = write_error(t / "f.pcd", noisy_frame(640, 480, 0.05, 2));
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(e.find("cannot write"), std::string::npos) << e;
+  EXPECT_EQ(slurp(t / "f.pcd"), before);
+  EXPECT_TRUE(leftovers(t.path()).empty());
 }
 
 TEST(WriteFailure, InconsistentFrames) {
