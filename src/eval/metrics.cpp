@@ -61,12 +61,16 @@ ModelMetrics finish(const Tally& t, MetricsReport& report) {
     l.label = m.labels[i];
     l.support = row;
     l.accuracy = static_cast<double>(tp + tn) / static_cast<double>(m.support);
-    l.precision = ratio(tp, tp + fp, who + "precision is 0/0 (never predicted), reported as 0", report);
-    l.recall = ratio(tp, tp + fn, who + "recall is 0/0 (no true examples), reported as 0", report);
-    if (l.precision + l.recall > 0) {
-      l.f1 = 2 * l.precision * l.recall / (l.precision + l.recall);
+    if (tp + fp + fn == 0) {
+      // A listed label that never occurs: all three are 0/0, said once.
+      report.warnings.push_back(
+          who + "never occurs (no true examples, never predicted): precision, recall and F1 are 0/0, reported as 0");
     } else {
-      report.warnings.push_back(who + "F1 is 0/0 (precision and recall both 0), reported as 0");
+      l.precision = ratio(tp, tp + fp, who + "precision is 0/0 (never predicted), reported as 0", report);
+      l.recall = ratio(tp, tp + fn, who + "recall is 0/0 (no true examples), reported as 0", report);
+      // With precision and recall both 0 the harmonic mean is 0, as 2TP / (2TP + FP + FN) says;
+      // that is no 0/0 once the label occurs at all.
+      if (l.precision + l.recall > 0) l.f1 = 2 * l.precision * l.recall / (l.precision + l.recall);
     }
     m.precision += l.precision;
     m.recall += l.recall;

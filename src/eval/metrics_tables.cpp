@@ -53,7 +53,8 @@ Table summary_table(const MetricsReport& report) {
 std::string metrics_tables(const MetricsReport& report) {
   std::string out;
   for (const ModelMetrics& m : report.models) {
-    out += "Model " + m.model + ": confusion matrix (" + std::to_string(m.support) + " observations)\n\n";
+    out += "Model " + m.model + ": confusion matrix (" + std::to_string(m.support) +
+           (m.support == 1 ? " observation)\n\n" : " observations)\n\n");
     out += eval::confusion_table(m).text("Predicted", 1);
     out += "\nModel " + m.model + ": results per label\n\n";
     out += eval::per_label_table(m).text();

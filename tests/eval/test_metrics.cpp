@@ -175,8 +175,8 @@ TEST(Metrics, ThesisPointNetDoorNeverPredictsOpen45AndWarns) {
   EXPECT_EQ(o45.recall, 0.0);
   EXPECT_EQ(o45.f1, 0.0);
   EXPECT_NEAR(o45.accuracy, 0.80, kEps);
-  EXPECT_THAT(r.warnings, ElementsAre("door: label open_45: precision is 0/0 (never predicted), reported as 0",
-                                      "door: label open_45: F1 is 0/0 (precision and recall both 0), reported as 0"));
+  // F1 = 2TP / (2TP + FP + FN) = 0/20: a true zero, not a 0/0.
+  EXPECT_THAT(r.warnings, ElementsAre("door: label open_45: precision is 0/0 (never predicted), reported as 0"));
 
   // Table 5.15(c), every row.
   const struct {
@@ -254,12 +254,10 @@ TEST(Metrics, SiteOrderFirstThenUnlistedInOrderOfAppearance) {
   EXPECT_EQ(door.per_label[3].support, 0U);
   // Zero-support labels still count in the unweighted means (as 0).
   EXPECT_NEAR(door.recall, (2.0 / 4 + 0 + 1.0 + 0) / 4, kEps);
-  EXPECT_THAT(r.warnings,
-              ElementsAre("door: label open_22.5: precision is 0/0 (never predicted), reported as 0",
-                          "door: label open_22.5: recall is 0/0 (no true examples), reported as 0",
-                          "door: label open_22.5: F1 is 0/0 (precision and recall both 0), reported as 0",
-                          "door: label unknown: recall is 0/0 (no true examples), reported as 0",
-                          "door: label unknown: F1 is 0/0 (precision and recall both 0), reported as 0"));
+  EXPECT_THAT(r.warnings, ElementsAre("door: label open_22.5: never occurs (no true examples, never predicted): "
+                                      "precision, recall and F1 are 0/0, reported as 0",
+                                      "door: label unknown: recall is 0/0 (no true examples), reported as 0"));
+  EXPECT_EQ(door.per_label[3].f1, 0.0);  // precision 0/1, recall 0/0
   EXPECT_THAT(r.models[1].labels, ElementsAre("present"));
 }
 

@@ -45,7 +45,8 @@ TEST(MetricsCli, PrintsTables) {
   const CliResult r = cboscan(dir, "metrics '" + csv.string() + "'");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("Model window: confusion matrix (3 observations)"));
-  EXPECT_THAT(r.out, HasSubstr("open            66.67         100.00       50.00   66.67        2\n"));
+  EXPECT_THAT(r.out, HasSubstr("open           66.67         100.00       50.00   66.67        2\n"));
+  EXPECT_THAT(r.out, HasSubstr("Model door: confusion matrix (1 observation)"));
   EXPECT_THAT(r.out, HasSubstr("Results per model"));
   EXPECT_EQ(r.err, "");
 }
@@ -58,6 +59,23 @@ TEST(MetricsCli, PrintsJsonAndWarnsOnStderr) {
   EXPECT_EQ(r.out.rfind("{\"models\":{\"window\":{\"labels\":[\"open\",\"closed\"]", 0), 0U) << r.out;
   EXPECT_EQ(r.out.back(), '\n');
   EXPECT_THAT(r.err, HasSubstr("cboscan: warning: door: label open_90: recall is 0/0 (no true examples), reported as 0"));
+}
+
+TEST(MetricsCli, SiteGivesLabelOrder) {
+  ScratchDir dir;
+  const auto site = dir.write("site.yaml",
+                              "objects:\n"
+                              "  - id: door_101\n"
+                              "    model: door\n"
+                              "    area: { center: [4.0, 2.0, 1.05], size: [1.3, 1.3, 2.1] }\n"
+                              "    grid: [7, 5, 10]\n"
+                              "    labels: [closed, open_45, open_90]\n");
+  const auto csv = dir.write("preds.csv", "model,truth,predicted\ndoor,open_90,open_90\ndoor,closed,unknown\n");
+  const CliResult r = cboscan(dir, "metrics --json --site '" + site.string() + "' '" + csv.string() + "'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("{\"models\":{\"door\":{\"labels\":[\"closed\",\"open_45\",\"open_90\",\"unknown\"]", 0), 0U)
+      << r.out;
+  EXPECT_THAT(r.err, HasSubstr("door: label open_45: never occurs"));
 }
 
 TEST(MetricsCli, BrokenCsvExitsOneNamingTheFile) {

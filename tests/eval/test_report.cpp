@@ -74,7 +74,8 @@ TEST(Report, WritesMarkdownAndPictures) {
                             "| **open** | **17** | 3 |\n| **closed** | 1 | **19** |\n"));
   EXPECT_THAT(md, HasSubstr("| open | 90.00 | 94.44 | 85.00 | 89.47 | 20 |"));
   EXPECT_THAT(md, HasSubstr("| open_90 | 100.00 | 0.00 | 0.00 | 0.00 | 0 |"));
-  EXPECT_THAT(md, HasSubstr("## Warnings\n\n- door: label open_90: precision is 0/0 (never predicted), reported as 0\n"));
+  EXPECT_THAT(md, HasSubstr("## Warnings\n\n- door: label open_90: never occurs (no true examples, never predicted): "
+                            "precision, recall and F1 are 0/0, reported as 0\n"));
   EXPECT_LT(md.find("## Model window"), md.find("## Model door"));
 }
 
