@@ -1,5 +1,229 @@
-// Placeholder until the patrol subcommand lands; replaced by its owner.
+// cboscan patrol: classify each frame of a patrol as it comes, keep the semantic map, and print the
+// alerts it raises and clears as JSON lines (docs/patrol.md).
+#include "cli_common.hpp"
 #include "commands.hpp"
+
+#include <cbostm/error.hpp>
+#include <cbostm/map_export.hpp>
+#include <cbostm/patrol_runner.hpp>
+
+#include <fmt/core.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <regex>
+#include <set>
+#include <thread>
+
 namespace cboscan {
-void add_patrol_command(CLI::App& app) { (void)app; }
+namespace {
+
+struct PatrolOptions {
+  std::vector<std::string> inputs;
+  std::string site;
+  std::string map;
+  std::string templates;
+  std::string robot;
+  std::string utc_offset;
+  std::string watch;
+  double poll = 1.0;
+  double idle_exit = 0.0;
+  std::string on_alert;
+  bool quiet = false;
+};
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+// "+01:00", "-0530", "0" -> minutes east of UTC.
+int parse_utc_offset(const std::string& s) {
+  static const std::regex re(R"(([+-])?(\d{1,2}):?(\d{2})?)");
+  std::smatch m;
+  if (!std::regex_match(s, m, re)) throw cbostm::Error(fmt::format("--utc-offset: '{}' is not like +01:00", s));
+  const int minutes = std::stoi(m[2]) * 60 + (m[3].matched ? std::stoi(m[3]) : 0);
+  if (minutes > 14 * 60) throw cbostm::Error(fmt::format("--utc-offset: '{}' is beyond 14 hours", s));
+  return m[1] == "-" ? -minutes : minutes;
+}
+
+struct Totals {
+  std::size_t processed = 0, skipped = 0, already = 0, raised = 0, cleared = 0;
+};
+
+class Loop {
+ public:
+  Loop(const PatrolOptions& o, const cbostm::Site& site, cbostm::TemplateStore& store, cbostm::SemanticMap& map,
+       cbostm::PatrolConfig config)
+      : o_(o), site_(site), store_(store), runner_(site, store, map, std::move(config)) {
+    report_store_problems();
+  }
+
+  void frame(const cbostm::PatrolFrameInfo& info) {
+    if (runner_.refresh_templates()) {
+      if (!o_.quiet) fmt::print(stderr, "cboscan: patrol: templates reloaded: {} in {}\n", store_.all().size(),
+                                store_.dir().string());
+      report_store_problems();
+    }
+    const cbostm::PatrolOutcome r = runner_.process(info);
+    count(r, info.path);
+    for (const auto& e : r.events) emit(e, info.path.string());
+  }
+
+  void refused(const std::filesystem::path& path, const std::string& reason) {
+    double stamp = 0.0;
+    if (const auto s = cbostm::stamp_from_file_name(path)) stamp = *s;
+    count(runner_.skip(path, stamp, reason), path);
+  }
+
+  [[nodiscard]] const Totals& totals() const { return totals_; }
+
+ private:
+  void count(const cbostm::PatrolOutcome& r, const std::filesystem::path& path) {
+    switch (r.status) {
+      case cbostm::PatrolOutcome::Status::processed: ++totals_.processed; break;
+      case cbostm::PatrolOutcome::Status::already_in_map: ++totals_.already; break;
+      case cbostm::PatrolOutcome::Status::skipped:
+        ++totals_.skipped;
+        fmt::print(stderr, "cboscan: patrol: skipped {}: {}\n", path.string(), r.reason);
+        break;
+    }
+  }
+
+  void emit(const cbostm::AlertEvent& e, const std::string& frame) {
+    const std::string line = cbostm::alert_event_json(e, site_.object(e.object_id).model, frame);
+    (e.type == cbostm::AlertEvent::Type::raised ? totals_.raised : totals_.cleared)++;
+    fmt::print("{}\n", line);
+    std::fflush(stdout);
+    if (o_.on_alert.empty()) return;
+    // The hook gets the alert on stdin; its failure is logged, never stops the patrol.
+    std::fflush(nullptr);
+    FILE* p = popen(o_.on_alert.c_str(), "w");
+    if (!p) {
+      fmt::print(stderr, "cboscan: patrol: --on-alert: cannot run '{}'\n", o_.on_alert);
+      return;
+    }
+    std::fputs((line + "\n").c_str(), p);
+    const int status = pclose(p);
+    if (status != 0) fmt::print(stderr, "cboscan: patrol: --on-alert '{}' exited with status {}\n", o_.on_alert, status);
+  }
+
+  void report_store_problems() {
+    for (const auto& p : store_.problems())
+      if (reported_.insert(p).second) fmt::print(stderr, "cboscan: patrol: template refused: {}\n", p);
+  }
+
+  const PatrolOptions& o_;
+  const cbostm::Site& site_;
+  cbostm::TemplateStore& store_;
+  cbostm::PatrolRunner runner_;
+  Totals totals_;
+  std::set<std::string> reported_;  // one line per refused template file, not one per frame
+};
+
+// Follows a directory: a file is taken once its size and mtime held still for one poll (a robot may
+// still be writing it); files are taken in time order within each poll.
+void watch(const PatrolOptions& o, Loop& loop) {
+  std::map<std::filesystem::path, std::pair<std::uintmax_t, std::filesystem::file_time_type>> pending;
+  std::set<std::filesystem::path> taken;
+  auto last_new = std::chrono::steady_clock::now();
+  while (!g_stop) {
+    std::vector<std::filesystem::path> ready;
+    std::error_code ec;
+    for (auto it = std::filesystem::recursive_directory_iterator(o.watch, ec);
+         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+      const auto& p = it->path();
+      if (!it->is_regular_file(ec) || !cbostm::is_frame_file(p) || taken.count(p)) continue;
+      const auto now = std::make_pair(it->file_size(ec), it->last_write_time(ec));
+      const auto seen = pending.find(p);
+      if (seen != pending.end() && seen->second == now) {
+        ready.push_back(p);
+        pending.erase(seen);
+      } else {
+        pending[p] = now;
+      }
+    }
+    if (!ready.empty()) {
+      last_new = std::chrono::steady_clock::now();
+      const auto list = cbostm::list_patrol_frames(ready);
+      for (const auto& [path, reason] : list.refused) loop.refused(path, reason);
+      for (const auto& f : list.frames) {
+        if (g_stop) break;
+        loop.frame(f);
+      }
+      taken.insert(ready.begin(), ready.end());
+    }
+    if (o.idle_exit > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_new).count() > o.idle_exit)
+      break;
+    std::this_thread::sleep_for(std::chrono::duration<double>(o.poll));
+  }
+}
+
+void run(const PatrolOptions& o) {
+  if (o.inputs.empty() && o.watch.empty()) throw cbostm::Error("patrol: give INPUT frames or directories, or --watch DIR");
+  const cbostm::Site site = cbostm::load_site(o.site);
+  if (!o.robot.empty()) (void)site.robot(o.robot);
+  cbostm::TemplateStore store(templates_dir(o.templates, site), cbostm::TemplateStore::OnBadFile::skip);
+  cbostm::SemanticMap map(o.map);
+  cbostm::PatrolConfig config;
+  config.default_robot = o.robot;
+  if (!o.utc_offset.empty()) config.clock.utc_offset_minutes = parse_utc_offset(o.utc_offset);
+  Loop loop(o, site, store, map, config);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!o.inputs.empty()) {
+    const auto list = cbostm::list_patrol_frames({o.inputs.begin(), o.inputs.end()});
+    if (list.frames.empty() && list.refused.empty()) throw cbostm::Error("patrol: no .pcd or .ply frames in the inputs");
+    for (const auto& [path, reason] : list.refused) loop.refused(path, reason);
+    for (const auto& f : list.frames) {
+      if (g_stop) break;
+      loop.frame(f);
+    }
+  }
+  if (!o.watch.empty() && !g_stop) watch(o, loop);
+  const Totals& t = loop.totals();
+  if (!o.quiet)
+    fmt::print(stderr,
+               "cboscan: patrol: {} frames processed, {} skipped, {} already in the map; {} alerts raised, {} cleared; "
+               "{:.1f} s{}\n",
+               t.processed, t.skipped, t.already, t.raised, t.cleared,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+               g_stop ? " (stopped by a signal)" : "");
+}
+
+}  // namespace
+
+void add_patrol_command(CLI::App& app) {
+  auto o = std::make_shared<PatrolOptions>();
+  CLI::App* cmd = app.add_subcommand("patrol", "Inspect a patrol's frames, keep the semantic map and raise alerts");
+  cmd->footer(
+      "Frames are taken in time order. A frame's time is its sidecar's `stamp:` (NAME.truth.yaml or NAME.yaml),\n"
+      "else a time in its file name (frame_20121214T142255.814212.pcd, r1_1765540800.250.pcd), else its mtime.\n"
+      "Its robot is the sidecar's `robot:`, else --robot. Alerts go to stdout as JSON lines; the log to stderr.\n"
+      "A frame already in the map is skipped, so a patrol can be restarted on the same inputs (docs/patrol.md).");
+  cmd->add_option("inputs", o->inputs, "Frames (.pcd, .ply) or directories of frames");
+  cmd->add_option("--site", o->site, "Site file (YAML)")->required();
+  cmd->add_option("--map", o->map, "Semantic map (SQLite database; created if missing)")->required();
+  cmd->add_option("--templates", o->templates,
+                  "Template store directory (default: templates/ beside the site file); re-read when it changes");
+  cmd->add_option("--robot", o->robot, "Robot of frames whose sidecar names none");
+  cmd->add_option("--utc-offset", o->utc_offset,
+                  "Local time for the `during` windows as an offset from UTC, e.g. +01:00 (default: the TZ of the process)");
+  cmd->add_option("--watch", o->watch, "Follow this directory as a robot writes frames into it")->check(CLI::ExistingDirectory);
+  cmd->add_option("--poll", o->poll, "With --watch: seconds between looks at the directory")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 3600.0));
+  cmd->add_option("--idle-exit", o->idle_exit, "With --watch: stop after this many seconds without a new frame (0 = never)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e9));
+  cmd->add_option("--on-alert", o->on_alert, "Shell command run for each alert event, with its JSON line on stdin");
+  cmd->add_flag("--quiet", o->quiet, "Log only skipped frames and refused templates");
+  cmd->callback([o] { run(*o); });
+}
+
 }  // namespace cboscan

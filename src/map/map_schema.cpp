@@ -1,0 +1,120 @@
+#include "map/map_schema.hpp"
+
+#include "map/sqlite_util.hpp"
+
+#include <cbostm/error.hpp>
+
+#include <fmt/core.h>
+
+#include <array>
+#include <string>
+
+namespace cbostm::map_detail {
+namespace {
+
+// Version 1: objects, frames, observations, alerts and the detector's tracks.
+constexpr const char* kV1 = R"sql(
+CREATE TABLE objects (
+  id TEXT PRIMARY KEY,
+  model TEXT NOT NULL,
+  area TEXT NOT NULL,
+  expected_state TEXT NOT NULL DEFAULT ''
+);
+CREATE TABLE frames (
+  id INTEGER PRIMARY KEY,
+  path TEXT NOT NULL,
+  stamp REAL NOT NULL,
+  robot TEXT NOT NULL DEFAULT '',
+  status TEXT NOT NULL CHECK (status IN ('ok', 'skipped')),
+  reason TEXT NOT NULL DEFAULT '',
+  UNIQUE (path, stamp)
+);
+CREATE TABLE observations (
+  id INTEGER PRIMARY KEY,
+  frame_id INTEGER NOT NULL REFERENCES frames(id),
+  object_id TEXT NOT NULL REFERENCES objects(id),
+  stamp REAL NOT NULL,
+  robot TEXT NOT NULL DEFAULT '',
+  label TEXT NOT NULL,
+  state TEXT NOT NULL,
+  score REAL NOT NULL,
+  runner_up TEXT NOT NULL DEFAULT '',
+  runner_up_score REAL NOT NULL DEFAULT 0,
+  rejected INTEGER NOT NULL DEFAULT 0,
+  points INTEGER NOT NULL DEFAULT 0,
+  x REAL, y REAL, z REAL, roll REAL, pitch REAL, yaw REAL,
+  fitness REAL, rmse REAL, angle_deg REAL
+);
+CREATE INDEX observations_by_object ON observations(object_id, stamp);
+CREATE TABLE alerts (
+  id INTEGER PRIMARY KEY,
+  object_id TEXT NOT NULL REFERENCES objects(id),
+  kind TEXT NOT NULL,
+  raised REAL NOT NULL,
+  raised_robot TEXT NOT NULL DEFAULT '',
+  detail TEXT NOT NULL DEFAULT '',
+  cleared REAL,
+  cleared_robot TEXT NOT NULL DEFAULT '',
+  cleared_detail TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX alerts_by_object ON alerts(object_id, kind, cleared);
+CREATE TABLE alert_observations (
+  alert_id INTEGER NOT NULL REFERENCES alerts(id),
+  observation_id INTEGER NOT NULL REFERENCES observations(id),
+  role TEXT NOT NULL CHECK (role IN ('raised', 'cleared')),
+  PRIMARY KEY (alert_id, observation_id, role)
+);
+CREATE TABLE tracks (
+  object_id TEXT NOT NULL REFERENCES objects(id),
+  kind TEXT NOT NULL,
+  open INTEGER NOT NULL,
+  streak INTEGER NOT NULL,
+  evidence TEXT NOT NULL DEFAULT '',
+  detail TEXT NOT NULL DEFAULT '',
+  PRIMARY KEY (object_id, kind)
+);
+)sql";
+
+// Version 2: the truth label of synthetic or hand-labelled frames (for `cboscan metrics` over a
+// run), and the reference pose moved/rotated are measured from, kept across restarts.
+constexpr const char* kV2 = R"sql(
+ALTER TABLE observations ADD COLUMN truth TEXT NOT NULL DEFAULT '';
+ALTER TABLE objects ADD COLUMN reference_pose TEXT NOT NULL DEFAULT '';
+)sql";
+
+constexpr std::array<const char*, 2> kMigrations = {kV1, kV2};
+
+}  // namespace
+
+int latest_schema_version() { return static_cast<int>(kMigrations.size()); }
+
+int user_version(sqlite3* db, const std::filesystem::path& file) {
+  Statement s(db, file, "PRAGMA user_version");
+  return s.step() ? static_cast<int>(s.int64(0)) : 0;
+}
+
+void migrate(sqlite3* db, const std::filesystem::path& file) {
+  exec(db, file, "BEGIN IMMEDIATE");
+  try {
+    const int from = user_version(db, file);
+    if (from > latest_schema_version())
+      throw Error(fmt::format("{}: map schema version {} is newer than this cboscan knows ({}); use a newer cboscan",
+                              file.string(), from, latest_schema_version()));
+    if (from == 0) {
+      // Version 0 is an empty database; anything else in it means it is not ours.
+      Statement tables(db, file, "SELECT count(*) FROM sqlite_master");
+      if (tables.step() && tables.int64(0) > 0)
+        throw Error(fmt::format("{}: an SQLite database but not a semantic map (no schema version)", file.string()));
+    }
+    for (int v = from; v < latest_schema_version(); ++v) {
+      exec(db, file, kMigrations[static_cast<std::size_t>(v)]);
+      exec(db, file, fmt::format("PRAGMA user_version = {}", v + 1).c_str());
+    }
+    exec(db, file, "COMMIT");
+  } catch (...) {
+    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+}  // namespace cbostm::map_detail
