@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include <cbostm/classifier.hpp>
+#include <cbostm/error.hpp>
 #include <cbostm/io.hpp>
 #include <cbostm/json.hpp>
 

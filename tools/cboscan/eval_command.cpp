@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "progress.hpp"
 
+#include <cbostm/error.hpp>
 #include <cbostm/atomic_file.hpp>
 #include <cbostm/classifier.hpp>
 #include <cbostm/dataset.hpp>

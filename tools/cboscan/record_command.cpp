@@ -2,6 +2,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 
+#include <cbostm/error.hpp>
 #include <cbostm/io.hpp>
 #include <cbostm/recorder.hpp>
 
