@@ -107,7 +107,8 @@ TEST(ReadErrors, HeaderMistakesNameTheLineAndKey) {
   check("zeroq.pcd", kHeadXyz + "WIDTH 1\nVIEWPOINT 0 0 0 0 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n",
         "header line 8: VIEWPOINT: the quaternion qw qx qy qz is zero");
   check("width.pcd", pcd("WIDTH ten\n", "POINTS 10\nDATA ascii\n", ""), "header line 7: WIDTH: 'ten' is not");
-  check("data.pcd", pcd("WIDTH 1\n", "POINTS 1\nDATA zip\n", "1 2 3\n"), "header line 10: DATA: unknown encoding 'zip'");
+  check("data.pcd", pcd("WIDTH 1\n", "POINTS 1\nDATA zip\n", "1 2 3\n"),
+        "header line 10: DATA: unknown encoding 'zip'");
   check("nodata.pcd", pcd("WIDTH 1\n", "POINTS 1\n", ""), "DATA: the header has no DATA line");
   check("order.pcd", "VERSION 0.7\nSIZE 4 4 4\nFIELDS x y z\n", "header line 2: SIZE: comes before FIELDS");
   check("nopoints.pcd", kHeadXyz + "WIDTH 1\nDATA ascii\n1 2 3\n", "header line 8: POINTS: missing before DATA");
