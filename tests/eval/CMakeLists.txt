@@ -1,11 +1,15 @@
 # Tests of this part: cbostm_add_test(NAME files...)
+# test_progress.cpp checks cboscan's progress bar, which lives in the tool: its one file is compiled in.
 cbostm_add_test(test_metrics
   test_metrics.cpp
   test_metrics_output.cpp
   test_metrics_cli.cpp
   test_predictions_csv.cpp
   test_report.cpp
+  test_progress.cpp
+  ${PROJECT_SOURCE_DIR}/tools/cboscan/progress.cpp
 )
+target_include_directories(test_metrics PRIVATE ${PROJECT_SOURCE_DIR}/tools/cboscan)
+target_link_libraries(test_metrics PRIVATE GTest::gmock fmt::fmt)
 # The CLI test runs the built binary.
 add_dependencies(test_metrics cboscan)
-target_link_libraries(test_metrics PRIVATE GTest::gmock)
