@@ -83,7 +83,7 @@ TEST(SynthDataset, WritesTheLayoutTruthAndALoadableSite) {
     EXPECT_NE(t.find("occluder: "), std::string::npos);
     EXPECT_NE(t.find("sensor_pose: { xyz: ["), std::string::npos);
   }
-  const std::string door_truth = slurp(out / "train/door_101/open_45/r1_000006.truth.yaml");
+  const std::string door_truth = slurp(out / "train/door_101/open_45/r1_000004.truth.yaml");
   EXPECT_NE(door_truth.find("angle: "), std::string::npos);
   EXPECT_NE(door_truth.find("pose: { xyz: "), std::string::npos);
 

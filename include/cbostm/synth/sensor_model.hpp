@@ -41,7 +41,7 @@ struct SensorModel {
   double edge_flying = 0.15;
   // The pattern is matched over a window, so a surface fewer than thin_px pixels across (chair
   // legs, handles) loses each pixel with probability 1 - run/thin_px.
-  double thin_px = 7.0;
+  double thin_px = 9.0;
   // Pixels that return nothing for no geometric reason.
   double missing = 0.003;
 
