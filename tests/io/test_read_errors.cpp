@@ -200,6 +200,47 @@ TEST(ReadErrors, EveryTruncationOfSmallFilesIsHandled) {
   }
 }
 
+// Random byte changes (fixed seed) to small valid files: an Error naming the file or a frame of
+// the declared shape, never a crash or another exception type.
+TEST(ReadErrors, RandomlyDamagedFilesNeverCrash) {
+  TempDir t;
+  const Frame f = noisy_frame(5, 4, 0.2, 9);
+  write_pcd(t / "c.pcd", f, PcdEncoding::binary_compressed);
+  write_pcd(t / "b.pcd", f, PcdEncoding::binary);
+  write_pcd(t / "a.pcd", f, PcdEncoding::ascii);
+  std::vector<fs::path> sources = {t / "c.pcd", t / "b.pcd", t / "a.pcd"};
+  const fs::path ext = external_data();
+  if (!ext.empty()) {
+    sources.push_back(ext / "pcl-test-kinect/cube.ply");
+    sources.push_back(ext / "open3d-rgbd-formats/ply_headers/test_sample_custom.ply");
+    sources.push_back(ext / "pcl-data-mosd/template_alignment/object_template_0.pcd");
+  }
+  std::mt19937 rng(1234);
+  const std::string replacements = "0123456789 \n-.eE#xyzFUI_abc\x00\xff";
+  for (const auto& src : sources) {
+    const std::string original = slurp(src);
+    for (int trial = 0; trial < 150; ++trial) {
+      std::string bytes = original;
+      const int changes = 1 + static_cast<int>(rng() % 3);
+      for (int c = 0; c < changes; ++c) {
+        // Mostly in the header, where the parsing is.
+        const std::size_t span = std::min<std::size_t>(bytes.size(), rng() % 4 == 0 ? bytes.size() : 300);
+        bytes[rng() % span] = replacements[rng() % replacements.size()];
+      }
+      const fs::path p = t / ("damaged" + src.extension().string());
+      spit(p, bytes);
+      try {
+        const Frame g = read_frame(p);
+        EXPECT_EQ(g.size(), std::size_t{g.width} * g.height) << src << " trial " << trial;
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << src << " trial " << trial << ": non-cbostm exception " << e.what();
+      }
+    }
+  }
+}
+
 TEST(ReadErrors, CorruptCompressedPayloadIsRefused) {
   TempDir t;
   write_pcd(t / "c.pcd", noisy_frame(64, 48, 0.05, 5), PcdEncoding::binary_compressed);
