@@ -32,6 +32,7 @@ struct HingeConstraint {
 struct PoseOptions {
   double voxel = 0.01;               // [m] the crop is thinned to one point per voxel first
   std::size_t min_points = 50;       // fewer points left after thinning: "no pose"
+  std::size_t max_points = 2500;     // more after thinning: an evenly strided subset (bounds the time)
   RotationSearch search = RotationSearch::full;
   int full_hypotheses = 72;          // orientations for RotationSearch::full (before yaw turns)
   double yaw_step_deg = 30.0;        // spacing of the yaw turns
@@ -42,13 +43,16 @@ struct PoseOptions {
   double max_correspondence = 0.10;  // [m] first refinement step; halves down to `inlier_distance`
   double inlier_distance = 0.03;     // [m] a point within it of the reference counts as explained
   double min_fitness = 0.5;          // below it: "no pose"
+  // Drop the floor the object stands on from the crop first (world z up); see src/pose/support_plane.hpp.
+  bool drop_support_plane = true;
   std::optional<HingeConstraint> hinge;
 };
 
 struct PoseResult {
   std::optional<PoseEstimate> pose;  // nullopt = no pose; `reason` says why
   std::string reason;                // empty when there is a pose
-  std::size_t points = 0;            // after thinning
+  std::size_t points = 0;            // after thinning (and dropping the floor)
+  std::size_t support_points = 0;    // dropped as the floor under the object
   double converged_step = 0.0;       // [m] last ICP update of the chosen hypothesis
   // The equally good poses of a symmetric reference, the reported one first (size 1 if none).
   std::vector<Eigen::Isometry3d> equivalent;
@@ -65,8 +69,11 @@ class PoseEstimator {
   PoseEstimator& operator=(PoseEstimator&&) noexcept;
 
   // `world_points`: the object's cropped points (crop_to_area), world frame; NaN points are skipped.
+  // `viewpoint`: where the sensor was (W_T_S.translation()); with a reference of outward normals it
+  // rules out poses that show the camera the back of a surface. Pass it whenever it is known.
   // With options.hinge, angle_deg of the estimate is set (0 = the reference's pose).
-  [[nodiscard]] PoseResult estimate(const std::vector<Eigen::Vector3f>& world_points) const;
+  [[nodiscard]] PoseResult estimate(const std::vector<Eigen::Vector3f>& world_points,
+                                    const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt) const;
   [[nodiscard]] const PoseReference& reference() const;
   [[nodiscard]] const PoseOptions& options() const;
 
@@ -77,7 +84,8 @@ class PoseEstimator {
 
 // One-off: builds a PoseEstimator and runs it (the lookup costs a few ms; reuse one for many frames).
 [[nodiscard]] PoseResult estimate_pose(const std::vector<Eigen::Vector3f>& world_points, const PoseReference& reference,
-                                       const PoseOptions& options = {});
+                                       const PoseOptions& options = {},
+                                       const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt);
 
 // Opening angle [deg] of a hinged leaf: the turn from W_T_O_closed to W_T_O about hinge.axis
 // (positive about the axis, as in the site file), in (-180, 180]. Any tilt off the axis is ignored.

@@ -12,6 +12,9 @@ namespace cbostm {
 struct PoseReference {
   std::vector<Eigen::Vector3f> points;   // [m] in O
   std::vector<Eigen::Vector3f> normals;  // unit, in O, one per point; empty = estimated from the points
+  // Normals point out of the solid (models do; estimated ones do not). Then a point seen from the
+  // sensor may only match a surface that faces the sensor, which tells the front of a box from its back.
+  bool outward_normals = false;
   // Where O stood in the world when the reference was recorded (or the nominal pose of a model).
   // Of several equally good poses of a symmetric object the one closest to this is reported; for a
   // hinged object with the leaf closed it defines 0 deg.

@@ -6,6 +6,7 @@ target_sources(cbostm PRIVATE
   pose_estimator.cpp
   pose_reference.cpp
   rotation_hypotheses.cpp
+  support_plane.cpp
   surface_lookup.cpp
   voxel_thin.cpp
 )

@@ -6,6 +6,13 @@
 namespace cbostm::pose_detail {
 namespace {
 
+// A surface facing away from the sensor cannot have been seen.
+bool faces(const PreparedReference& ref, int k, const Eigen::Vector3d* viewpoint_O) {
+  if (viewpoint_O == nullptr) return true;
+  const auto i = static_cast<std::size_t>(k);
+  return ref.normals[i].dot(*viewpoint_O - ref.points[i]) > 0.0;
+}
+
 double huber_weight(double r, double k) {
   const double a = std::abs(r);
   return a <= k ? 1.0 : k / a;
@@ -14,7 +21,9 @@ double huber_weight(double r, double k) {
 }  // namespace
 
 Step step_free(const PreparedReference& ref, const std::vector<Eigen::Vector3d>& world_points, Eigen::Isometry3d& O_T_W,
-               double max_dist, double huber) {
+               double max_dist, double huber, Viewpoint viewpoint) {
+  const Eigen::Vector3d v_O = viewpoint ? Eigen::Vector3d(O_T_W * *viewpoint) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d* vp = viewpoint && ref.outward ? &v_O : nullptr;
   Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
   Step step;
@@ -22,7 +31,7 @@ Step step_free(const PreparedReference& ref, const std::vector<Eigen::Vector3d>&
   for (const Eigen::Vector3d& p : world_points) {
     const Eigen::Vector3d x = O_T_W * p;
     const int k = ref.lookup.nearest(x);
-    if (k < 0) continue;
+    if (k < 0 || !faces(ref, k, vp)) continue;
     const Eigen::Vector3d& q = ref.points[static_cast<std::size_t>(k)];
     if ((x - q).squaredNorm() > max2) continue;
     const Eigen::Vector3d& n = ref.normals[static_cast<std::size_t>(k)];
@@ -59,8 +68,10 @@ Eigen::Isometry3d HingeModel::W_T_O(double theta_rad) const {
 }
 
 Step step_hinge(const PreparedReference& ref, const std::vector<Eigen::Vector3d>& world_points, const HingeModel& hinge,
-                double& theta_rad, double max_dist, double huber) {
+                double& theta_rad, double max_dist, double huber, Viewpoint viewpoint) {
   const Eigen::Isometry3d O_T_W = hinge.W_T_O(theta_rad).inverse();
+  const Eigen::Vector3d v_O = viewpoint ? Eigen::Vector3d(O_T_W * *viewpoint) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d* vp = viewpoint && ref.outward ? &v_O : nullptr;
   const Eigen::Matrix3d R_inv = Eigen::AngleAxisd(-theta_rad, hinge.axis).toRotationMatrix();
   const Eigen::Matrix3d O_R_W0 = hinge.W_T_O0.linear().transpose();
   double H = 0.0, g = 0.0;
@@ -69,7 +80,7 @@ Step step_hinge(const PreparedReference& ref, const std::vector<Eigen::Vector3d>
   for (const Eigen::Vector3d& p : world_points) {
     const Eigen::Vector3d x = O_T_W * p;
     const int k = ref.lookup.nearest(x);
-    if (k < 0) continue;
+    if (k < 0 || !faces(ref, k, vp)) continue;
     const Eigen::Vector3d& q = ref.points[static_cast<std::size_t>(k)];
     if ((x - q).squaredNorm() > max2) continue;
     const Eigen::Vector3d& n = ref.normals[static_cast<std::size_t>(k)];
@@ -90,8 +101,10 @@ Step step_hinge(const PreparedReference& ref, const std::vector<Eigen::Vector3d>
 }
 
 Fit evaluate_fit(const PreparedReference& ref, const std::vector<Eigen::Vector3d>& world_points,
-                 const Eigen::Isometry3d& O_T_W, double inlier) {
+                 const Eigen::Isometry3d& O_T_W, double inlier, Viewpoint viewpoint) {
   Fit fit;
+  const Eigen::Vector3d v_O = viewpoint ? Eigen::Vector3d(O_T_W * *viewpoint) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d* vp = viewpoint && ref.outward ? &v_O : nullptr;
   if (world_points.empty()) return fit;
   const double in2 = inlier * inlier;
   double sum = 0.0, res2 = 0.0;
@@ -100,7 +113,7 @@ Fit evaluate_fit(const PreparedReference& ref, const std::vector<Eigen::Vector3d
     const Eigen::Vector3d x = O_T_W * p;
     const int k = ref.lookup.nearest(x);
     double d2 = in2;
-    if (k >= 0) {
+    if (k >= 0 && faces(ref, k, vp)) {
       const Eigen::Vector3d e = x - ref.points[static_cast<std::size_t>(k)];
       d2 = std::min(in2, e.squaredNorm());
       if (e.squaredNorm() <= in2) {

@@ -13,7 +13,11 @@ struct PreparedReference {
   std::vector<Eigen::Vector3d> points;   // O
   std::vector<Eigen::Vector3d> normals;  // O, unit
   SurfaceLookup lookup;
+  bool outward = false;  // normals point out of the solid
 };
+
+// Where the sensor was, world frame, when known and the reference's normals are outward.
+using Viewpoint = const Eigen::Vector3d*;
 
 struct Step {
   double translation = 0.0;  // [m] of the update
@@ -25,7 +29,7 @@ struct Step {
 // point q (within max_dist) and weighted by Huber's function of r = n_q . (O_T_W p - q) with
 // threshold `huber` [m]. Updates O_T_W on the left.
 Step step_free(const PreparedReference& ref, const std::vector<Eigen::Vector3d>& world_points, Eigen::Isometry3d& O_T_W,
-               double max_dist, double huber);
+               double max_dist, double huber, Viewpoint viewpoint);
 
 // The pose of a hinged leaf: W_T_O(theta) = Rot(axis through point, theta) * W_T_O0.
 struct HingeModel {
@@ -35,7 +39,7 @@ struct HingeModel {
   [[nodiscard]] Eigen::Isometry3d W_T_O(double theta_rad) const;
 };
 Step step_hinge(const PreparedReference& ref, const std::vector<Eigen::Vector3d>& world_points, const HingeModel& hinge,
-                double& theta_rad, double max_dist, double huber);
+                double& theta_rad, double max_dist, double huber, Viewpoint viewpoint);
 
 struct Fit {
   double score = 0.0;    // mean of min(d^2, inlier^2) / inlier^2 over all points, d = distance to the reference; lower is better
@@ -43,6 +47,6 @@ struct Fit {
   double rmse = 0.0;     // [m] point-to-plane residual of those points
 };
 [[nodiscard]] Fit evaluate_fit(const PreparedReference& ref, const std::vector<Eigen::Vector3d>& world_points,
-                               const Eigen::Isometry3d& O_T_W, double inlier);
+                               const Eigen::Isometry3d& O_T_W, double inlier, Viewpoint viewpoint);
 
 }  // namespace cbostm::pose_detail

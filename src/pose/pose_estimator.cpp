@@ -1,6 +1,7 @@
 #include "normals.hpp"
 #include "point_to_plane.hpp"
 #include "rotation_hypotheses.hpp"
+#include "support_plane.hpp"
 #include "surface_lookup.hpp"
 #include "voxel_thin.hpp"
 
@@ -21,8 +22,8 @@ using pose_detail::PreparedReference;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kLookupCell = 0.01;       // [m] nearest-surface grid
 constexpr double kNormalRadius = 0.03;     // [m] for references without normals
-constexpr double kConvergedMetres = 2e-3;  // last update below these: converged
-constexpr double kConvergedRadians = 2e-3;
+constexpr double kConvergedMetres = 5e-3;  // still moving more than this after all iterations: not converged
+constexpr double kConvergedRadians = 1.0 * kDeg;
 
 void check_options(const PoseOptions& o) {
   auto positive = [](double v, const char* name) {
@@ -32,8 +33,10 @@ void check_options(const PoseOptions& o) {
   positive(o.max_correspondence, "max_correspondence");
   positive(o.inlier_distance, "inlier_distance");
   positive(o.yaw_step_deg, "yaw_step_deg");
-  if (o.full_hypotheses < 1 || o.keep < 1 || o.iterations < 1 || o.coarse_iterations < 0 || o.coarse_points < 6)
-    throw Error("pose options: full_hypotheses, keep and iterations must be >= 1, coarse_points >= 6");
+  if (o.full_hypotheses < 1 || o.keep < 1 || o.iterations < 1 || o.coarse_iterations < 0 || o.coarse_points < 6 ||
+      o.max_points < o.min_points)
+    throw Error("pose options: full_hypotheses, keep and iterations must be >= 1, coarse_points >= 6, "
+                "max_points >= min_points");
   if (!(o.min_fitness >= 0.0 && o.min_fitness <= 1.0))
     throw Error(fmt::format("pose options: min_fitness = {} is not in [0, 1]", o.min_fitness));
   if (o.hinge) {
@@ -42,6 +45,15 @@ void check_options(const PoseOptions& o) {
     if (!(o.hinge->max_deg >= o.hinge->min_deg))
       throw Error(fmt::format("pose options: hinge range [{}, {}] is empty", o.hinge->min_deg, o.hinge->max_deg));
   }
+}
+
+// About n of the points, evenly spread over their order (the voxel order follows the image rows).
+std::vector<Eigen::Vector3d> strided(const std::vector<Eigen::Vector3d>& pts, std::size_t n) {
+  if (pts.size() <= n) return pts;
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) out.push_back(pts[i * pts.size() / n]);
+  return out;
 }
 
 // One starting point of the search and where it ends up.
@@ -59,6 +71,7 @@ struct PoseEstimator::Impl {
   PoseOptions options;
   PreparedReference prepared;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // of the reference, in O
+  double diameter = 0.0;                               // [m] of the reference's bounding box
   pose_detail::HingeModel hinge;
 
   static PreparedReference prepare(const PoseReference& ref, const PoseOptions& options) {
@@ -80,13 +93,16 @@ struct PoseEstimator::Impl {
     if (points.size() < 10)
       throw Error(fmt::format("pose reference {}: {} usable points; need at least 10", ref.source, points.size()));
     pose_detail::SurfaceLookup lookup(points, kLookupCell, options.max_correspondence + 0.05);
-    return PreparedReference{std::move(points), std::move(normals), std::move(lookup)};
+    return PreparedReference{std::move(points), std::move(normals), std::move(lookup), !ref.normals.empty() && ref.outward_normals};
   }
 
   Impl(PoseReference ref, PoseOptions opt)
       : reference(std::move(ref)), options(opt), prepared((check_options(options), prepare(reference, options))) {
     for (const auto& p : prepared.points) centroid += p;
     centroid /= static_cast<double>(prepared.points.size());
+    Eigen::AlignedBox3d box;
+    for (const auto& p : prepared.points) box.extend(p);
+    diameter = box.diagonal().norm();
     if (options.hinge) {
       hinge.point = options.hinge->hinge.point;
       hinge.axis = options.hinge->hinge.axis.normalized();
@@ -122,25 +138,26 @@ struct PoseEstimator::Impl {
     return out;
   }
 
-  pose_detail::Step step(const std::vector<Eigen::Vector3d>& pts, Candidate& c, double max_dist) const {
+  pose_detail::Step step(const std::vector<Eigen::Vector3d>& pts, Candidate& c, double max_dist,
+                         pose_detail::Viewpoint vp) const {
     const double huber = options.inlier_distance / 2.0;
     if (options.hinge) {
-      const pose_detail::Step s = pose_detail::step_hinge(prepared, pts, hinge, c.theta, max_dist, huber);
+      const pose_detail::Step s = pose_detail::step_hinge(prepared, pts, hinge, c.theta, max_dist, huber, vp);
       c.O_T_W = hinge.W_T_O(c.theta).inverse();
       return s;
     }
-    return pose_detail::step_free(prepared, pts, c.O_T_W, max_dist, huber);
+    return pose_detail::step_free(prepared, pts, c.O_T_W, max_dist, huber, vp);
   }
 
-  void refine(const std::vector<Eigen::Vector3d>& pts, Candidate& c) const {
+  void refine(const std::vector<Eigen::Vector3d>& pts, Candidate& c, pose_detail::Viewpoint vp) const {
     double max_dist = options.max_correspondence;
     for (int it = 0; it < options.iterations; ++it) {
-      c.last = step(pts, c, max_dist);
+      c.last = step(pts, c, max_dist, vp);
       const bool at_final = max_dist <= options.inlier_distance * 1.0001;
       if (at_final && c.last.translation < kConvergedMetres / 10 && c.last.rotation < kConvergedRadians / 10) break;
       max_dist = std::max(options.inlier_distance, max_dist * 0.7);
     }
-    c.fit = pose_detail::evaluate_fit(prepared, pts, c.O_T_W, options.inlier_distance);
+    c.fit = pose_detail::evaluate_fit(prepared, pts, c.O_T_W, options.inlier_distance, vp);
   }
 
   static bool same_pose(const Candidate& a, const Candidate& b) {
@@ -148,9 +165,13 @@ struct PoseEstimator::Impl {
     return D.translation().norm() < 0.02 && Eigen::AngleAxisd(D.linear()).angle() < 3.0 * kDeg;
   }
 
-  PoseResult estimate(const std::vector<Eigen::Vector3f>& world_points) const {
+  PoseResult estimate(const std::vector<Eigen::Vector3f>& world_points,
+                      const std::optional<Eigen::Vector3d>& viewpoint) const {
     PoseResult result;
-    const std::vector<Eigen::Vector3d> pts = pose_detail::voxel_thin(world_points, options.voxel);
+    const pose_detail::Viewpoint vp = viewpoint ? &*viewpoint : nullptr;
+    std::vector<Eigen::Vector3d> pts = pose_detail::voxel_thin(world_points, options.voxel);
+    if (options.drop_support_plane) result.support_points = pose_detail::drop_support_plane(pts, diameter);
+    if (pts.size() > options.max_points) pts = strided(pts, options.max_points);
     result.points = pts.size();
     if (pts.size() < options.min_points) {
       result.reason = fmt::format("too few points: {} after thinning to {:.3f} m voxels, need {}", pts.size(),
@@ -162,17 +183,15 @@ struct PoseEstimator::Impl {
     c_obs /= static_cast<double>(pts.size());
 
     // Coarse: a few ICP steps from every start on a strided subset, scored by the truncated distance.
-    std::vector<Eigen::Vector3d> subset;
-    const std::size_t stride = std::max<std::size_t>(1, pts.size() / options.coarse_points);
-    for (std::size_t i = 0; i < pts.size(); i += stride) subset.push_back(pts[i]);
+    const std::vector<Eigen::Vector3d> subset = strided(pts, options.coarse_points);
     std::vector<Candidate> cands = starts(c_obs);
     for (Candidate& c : cands) {
       double max_dist = options.max_correspondence;
       for (int it = 0; it < options.coarse_iterations; ++it) {
-        step(subset, c, max_dist);
+        step(subset, c, max_dist, vp);
         max_dist = std::max(options.inlier_distance, max_dist * 0.8);
       }
-      c.fit = pose_detail::evaluate_fit(prepared, subset, c.O_T_W, options.inlier_distance);
+      c.fit = pose_detail::evaluate_fit(prepared, subset, c.O_T_W, options.inlier_distance, vp);
     }
     std::stable_sort(cands.begin(), cands.end(),
                      [](const Candidate& a, const Candidate& b) { return a.fit.score < b.fit.score; });
@@ -184,7 +203,7 @@ struct PoseEstimator::Impl {
       if (std::none_of(kept.begin(), kept.end(), [&](const Candidate& k) { return same_pose(k, c); }))
         kept.push_back(c);
     }
-    for (Candidate& c : kept) refine(pts, c);
+    for (Candidate& c : kept) refine(pts, c, vp);
     const Candidate best = *std::min_element(kept.begin(), kept.end(), [](const Candidate& a, const Candidate& b) {
       return a.fit.score < b.fit.score;
     });
@@ -227,15 +246,16 @@ PoseEstimator::~PoseEstimator() = default;
 PoseEstimator::PoseEstimator(PoseEstimator&&) noexcept = default;
 PoseEstimator& PoseEstimator::operator=(PoseEstimator&&) noexcept = default;
 
-PoseResult PoseEstimator::estimate(const std::vector<Eigen::Vector3f>& world_points) const {
-  return impl_->estimate(world_points);
+PoseResult PoseEstimator::estimate(const std::vector<Eigen::Vector3f>& world_points,
+                                   const std::optional<Eigen::Vector3d>& viewpoint) const {
+  return impl_->estimate(world_points, viewpoint);
 }
 const PoseReference& PoseEstimator::reference() const { return impl_->reference; }
 const PoseOptions& PoseEstimator::options() const { return impl_->options; }
 
 PoseResult estimate_pose(const std::vector<Eigen::Vector3f>& world_points, const PoseReference& reference,
-                         const PoseOptions& options) {
-  return PoseEstimator(reference, options).estimate(world_points);
+                         const PoseOptions& options, const std::optional<Eigen::Vector3d>& viewpoint) {
+  return PoseEstimator(reference, options).estimate(world_points, viewpoint);
 }
 
 }  // namespace cbostm

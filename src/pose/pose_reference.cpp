@@ -41,6 +41,7 @@ PoseReference box_reference(const Eigen::Vector3d& size, double spacing, const E
     throw Error(fmt::format("box reference: spacing {} m is too fine for a box of {} m", spacing, size.maxCoeff()));
   PoseReference ref;
   ref.W_T_O = W_T_O;
+  ref.outward_normals = true;
   ref.source = fmt::format("box {:.3f} x {:.3f} x {:.3f} m", size.x(), size.y(), size.z());
   const Eigen::Vector3d h = size / 2.0;
   for (int axis = 0; axis < 3; ++axis) {

@@ -1,0 +1,196 @@
+// The pose figures of docs/pose.md on simulated frames: box at random orientations, chair at random
+// yaw (upright, leaning, lying), doors at random angles 0-90 deg, default Astra sensor model.
+//
+//   pose_eval [--frames N] [--seed S] [--localisation sensor|believed] [--door hinge|free] [--chair yaw|full]
+//             [--only box|chair|door] [--verbose]
+//
+// `sensor` crops with the true sensor pose, so the errors are the estimator's own; `believed` uses the
+// pose the robot believes (default localisation noise of the simulator), as cboscan classify would.
+#include "scene_sampling.hpp"
+
+#include <cbostm/occupancy.hpp>
+#include <cbostm/pose.hpp>
+#include <cbostm/pose_estimator.hpp>
+#include <cbostm/synth/world.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace cbostm;
+
+struct Stats {
+  std::vector<double> position, rotation, angle, ms;
+  std::size_t frames = 0, no_pose = 0;
+  std::map<std::string, int> reasons;
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())));
+  return v[std::min(v.size() - 1, k == 0 ? 0 : k - 1)];
+}
+
+void print_row(const char* what, const std::vector<double>& v, double scale, const char* unit) {
+  if (v.empty()) return;
+  std::printf("    %-9s median %7.2f  p95 %7.2f  max %7.2f %s\n", what, scale * percentile(v, 50), scale * percentile(v, 95),
+              scale * percentile(v, 100), unit);
+}
+
+void print(const std::string& name, const Stats& s) {
+  std::printf("%s: %zu frames, %zu without a pose", name.c_str(), s.frames, s.no_pose);
+  for (const auto& [reason, n] : s.reasons) std::printf(" [%d: %s]", n, reason.c_str());
+  std::printf("\n");
+  print_row("position", s.position, 100.0, "cm");
+  print_row("rotation", s.rotation, 1.0, "deg");
+  print_row("angle", s.angle, 1.0, "deg");
+  print_row("time", s.ms, 1.0, "ms");
+}
+
+std::string reason_kind(const std::string& r) { return r.substr(0, r.find(':')); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = 60;
+  std::uint64_t seed = 1;
+  bool believed = false;
+  bool door_free = false;
+  std::string only;
+  bool verbose = false;
+  bool chair_full = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--frames" && has_value) frames = std::stoi(argv[++i]);
+    else if (a == "--seed" && has_value) seed = std::stoull(argv[++i]);
+    else if (a == "--localisation" && has_value) believed = std::strcmp(argv[++i], "believed") == 0;
+    else if (a == "--door" && has_value) door_free = std::strcmp(argv[++i], "free") == 0;
+    else if (a == "--only" && has_value) only = argv[++i];
+    else if (a == "--verbose") verbose = true;
+    else if (a == "--chair" && has_value) chair_full = std::strcmp(argv[++i], "full") == 0;
+    else {
+      std::fprintf(stderr, "usage: pose_eval [--frames N] [--seed S] [--localisation sensor|believed] "
+                           "[--door hinge|free] [--chair yaw|full] [--only box|chair|door] [--verbose]\n");
+      return 2;
+    }
+  }
+  const synth::World world = synth::standard_world();
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::map<std::string, Stats> stats;
+
+  auto run = [&](const synth::ObjectSetup& object, const PoseEstimator& estimator, const std::string& key,
+                 const synth::ObjectState& state, std::uint64_t frame_seed, const std::vector<Eigen::Isometry3d>& sym,
+                 const std::optional<Hinge>& hinge, const Eigen::Isometry3d& W_T_O_closed) {
+    synth::FrameRequest req;
+    req.object = object.id;
+    req.label = state.label;
+    req.robot = world.robots[frame_seed % world.robots.size()].name;
+    req.seed = frame_seed;
+    req.state = state;
+    const synth::SynthFrame f = synth::render_object_frame(world, req);
+    const Eigen::Isometry3d W_T_S = believed ? f.frame.W_T_S : f.truth.sensor_pose;
+    const std::vector<Eigen::Vector3f> crop = crop_to_area(f.frame.points, W_T_S, object.area);
+    const auto t0 = std::chrono::steady_clock::now();
+    const PoseResult r = estimator.estimate(crop, W_T_S.translation());
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    Stats& s = stats[key];
+    ++s.frames;
+    s.ms.push_back(ms);
+    if (!r.ok()) {
+      ++s.no_pose;
+      ++s.reasons[reason_kind(r.reason)];
+      if (verbose) std::printf("  %s seed %llu: %s\n", key.c_str(), static_cast<unsigned long long>(frame_seed), r.reason.c_str());
+      return;
+    }
+    const PoseError e = pose_error(r.pose->W_T_O, *f.truth.state.W_T_O, sym);
+    if (verbose) {
+      Eigen::AlignedBox3d ext;
+      for (const auto& p : crop) ext.extend(f.truth.state.W_T_O->inverse() * p.cast<double>());
+      const Eigen::Vector3d d = f.truth.state.W_T_O->inverse() * r.pose->W_T_O.translation();
+      std::printf("  estimate origin in true O: %.3f %.3f %.3f\n", d.x(), d.y(), d.z());
+      std::printf("  crop %zu points, in true O: min %.2f %.2f %.2f max %.2f %.2f %.2f\n", crop.size(), ext.min().x(),
+                  ext.min().y(), ext.min().z(), ext.max().x(), ext.max().y(), ext.max().z());
+      const Eigen::Vector3d rt = rpy_deg_from_rotation(f.truth.state.W_T_O->linear());
+      const Eigen::Vector3d re = rpy_deg_from_rotation(r.pose->W_T_O.linear());
+      std::printf("  %s seed %llu: %zu points, fitness %.2f rmse %.1f mm, error %.1f cm %.1f deg; truth rpy %.0f %.0f %.0f, "
+                  "estimate %.0f %.0f %.0f\n",
+                  key.c_str(), static_cast<unsigned long long>(frame_seed), r.points, r.pose->fitness,
+                  r.pose->rmse * 1e3, e.position_m * 100, e.rotation_deg, rt.x(), rt.y(), rt.z(), re.x(), re.y(), re.z());
+    }
+    s.position.push_back(e.position_m);
+    s.rotation.push_back(e.rotation_deg);
+    if (hinge) {
+      const double a = r.pose->angle_deg ? *r.pose->angle_deg : hinge_angle_deg(r.pose->W_T_O, W_T_O_closed, *hinge);
+      s.angle.push_back(std::abs(a - f.truth.state.angle_deg));
+    }
+  };
+
+  std::uint64_t frame_seed = seed * 100000;
+  if (only.empty() || only == "box") {
+    const synth::ObjectSetup& box = world.object("box_401");
+    PoseOptions options;
+    const PoseEstimator estimator(box_reference({0.40, 0.30, 0.25}, 0.005, box.W_T_F), options);
+    for (int i = 0; i < frames; ++i) {
+      const synth::ObjectState st = synth::sample_state(box, "present", synth::Split::test, rng);
+      run(box, estimator, "box", st, ++frame_seed, estimator.reference().symmetries, std::nullopt, {});
+    }
+  }
+  if (only.empty() || only == "chair") {
+    const synth::ObjectSetup& chair = world.object("chair_501");
+    PoseReference ref = test::chair_reference();
+    ref.W_T_O = chair.W_T_F;
+    PoseOptions options;
+    // Upright chairs: a yaw search about the world z axis (ICP still finds a lean); `full` for any pose.
+    options.search = chair_full ? RotationSearch::full : RotationSearch::yaw;
+    const PoseEstimator estimator(ref, options);
+    for (int i = 0; i < frames; ++i) {
+      const synth::ObjectState st = synth::sample_state(chair, "present", synth::Split::test, rng);
+      const double tilt = std::acos(std::clamp(st.W_T_O->linear()(2, 2), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+      const std::string key = tilt < 1.0 ? "chair upright" : (tilt < 45.0 ? "chair leaning" : "chair lying");
+      run(chair, estimator, key, st, ++frame_seed, {}, std::nullopt, {});
+    }
+  }
+  if (only.empty() || only == "door") {
+    for (const char* id : {"door_101", "door_102"}) {
+      const synth::ObjectSetup& door = world.object(id);
+      std::mt19937_64 closed_rng(1);
+      const synth::ObjectState closed = synth::sample_state(door, "closed", synth::Split::train, closed_rng);
+      PoseReference ref = test::door_leaf_reference(door.hinge_left);
+      ref.W_T_O = *closed.W_T_O;
+      const Hinge hinge{ref.W_T_O.translation(), door.W_T_F.linear() * Eigen::Vector3d(0, 0, door.hinge_left ? 1 : -1)};
+      PoseOptions options;
+      options.min_fitness = 0.25;  // the crop holds the door frame and architrave too, which the leaf does not explain
+      if (door_free) options.search = RotationSearch::yaw;
+      else options.hinge = HingeConstraint{hinge};
+      const PoseEstimator estimator(ref, options);
+      for (int i = 0; i < frames / 2; ++i) {
+        synth::ObjectState st = closed;
+        st.angle_deg = 90.0 * uniform(rng);
+        const int nearest = static_cast<int>(std::lround(st.angle_deg / 22.5));
+        st.label = door.labels[static_cast<std::size_t>(nearest)];
+        Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+        turn.linear() = Eigen::AngleAxisd(st.angle_deg * std::numbers::pi / 180.0, hinge.axis).toRotationMatrix();
+        turn.translation() = hinge.point - turn.linear() * hinge.point;
+        st.W_T_O = turn * *closed.W_T_O;
+        run(door, estimator, "door", st, ++frame_seed, {}, hinge, *closed.W_T_O);
+      }
+    }
+  }
+  std::printf("pose_eval: %d frames per model, seed %llu, localisation %s, door %s, chair %s search\n", frames,
+              static_cast<unsigned long long>(seed), believed ? "believed" : "sensor (exact)",
+              door_free ? "free 6-DoF + hinge_angle_deg" : "hinge-constrained", chair_full ? "full" : "yaw");
+  for (const auto& [name, s] : stats) print(name, s);
+  return 0;
+}

@@ -1,0 +1,202 @@
+// The pose estimator against known truth: rotations recovered from clean and rendered views, a
+// symmetric box reported nearest its reference, hinge angles, and "no pose" with a reason.
+#include "scene_sampling.hpp"
+
+#include <cbostm/error.hpp>
+#include <cbostm/occupancy.hpp>
+#include <cbostm/pose.hpp>
+#include <cbostm/pose_estimator.hpp>
+#include <cbostm/synth/objects.hpp>
+#include <cbostm/synth/render.hpp>
+#include <cbostm/synth/scene.hpp>
+#include <gtest/gtest.h>
+#include <test_frames.hpp>
+
+#include <numbers>
+#include <random>
+
+namespace cbostm {
+namespace {
+
+const Eigen::Vector3d kBox(0.40, 0.30, 0.25);
+
+// What a camera at `eye` sees of a box at W_T_O, rendered with the simulator's Astra model.
+std::vector<Eigen::Vector3f> rendered_box(const Eigen::Isometry3d& W_T_O, const Eigen::Vector3d& eye,
+                                          std::uint64_t seed, const Eigen::Vector3d& size = kBox) {
+  synth::Scene scene;
+  synth::add_carton(scene, W_T_O, size);
+  const Eigen::Isometry3d W_T_S = test::look_at(eye, W_T_O.translation());
+  std::mt19937_64 rng(seed);
+  const Frame f = synth::render(scene, W_T_S, synth::SensorModel{}, rng);
+  AreaBox area;
+  area.center = W_T_O.translation();
+  area.size = Eigen::Vector3d::Constant(1.0);
+  return crop_to_area(f.points, f.W_T_S, area);
+}
+
+// The reference's own points moved to W_T_O, the side facing `eye` only (no renderer, no noise).
+std::vector<Eigen::Vector3f> visible_model(const PoseReference& ref, const Eigen::Isometry3d& W_T_O,
+                                           const Eigen::Vector3d& eye) {
+  std::vector<Eigen::Vector3f> out;
+  for (std::size_t i = 0; i < ref.points.size(); ++i) {
+    const Eigen::Vector3d p = W_T_O * ref.points[i].cast<double>();
+    const Eigen::Vector3d n = W_T_O.linear() * ref.normals[i].cast<double>();
+    if (n.dot(eye - p) > 0.0) out.push_back(p.cast<float>());
+  }
+  return out;
+}
+
+TEST(PoseEstimator, RecoversKnownRotationsOfAnAsymmetricShape) {
+  // An L of two boxes has no symmetry: every rotation is its own.
+  synth::Scene scene;
+  synth::add_carton(scene, pose_from_xyz_rpy_deg({0.0, 0.0, 0.0}, {0, 0, 0}), {0.5, 0.2, 0.2});
+  synth::add_carton(scene, pose_from_xyz_rpy_deg({0.15, 0.2, 0.0}, {0, 0, 0}), {0.2, 0.2, 0.2});
+  const PoseReference ref = test::sample_scene(scene, 0.005);
+  const PoseEstimator estimator(ref);
+  const Eigen::Vector3d eye(-2.5, -1.0, 1.5);
+  for (const Eigen::Vector3d rpy : {Eigen::Vector3d(0, 0, 37), Eigen::Vector3d(20, -15, 120),
+                                    Eigen::Vector3d(90, 10, -70), Eigen::Vector3d(-160, 40, 5)}) {
+    const Eigen::Isometry3d truth = pose_from_xyz_rpy_deg({0.3, -0.2, 0.5}, rpy);
+    const PoseResult r = estimator.estimate(visible_model(ref, truth, eye));
+    ASSERT_TRUE(r.ok()) << r.reason;
+    const PoseError e = pose_error(r.pose->W_T_O, truth);
+    EXPECT_LT(e.rotation_deg, 1.0) << "rpy " << rpy.transpose();
+    EXPECT_LT(e.position_m, 0.005) << "rpy " << rpy.transpose();
+    EXPECT_GT(r.pose->fitness, 0.95);
+  }
+}
+
+TEST(PoseEstimator, RendersOfATiltedBoxAreRecoveredWithinTheIssueTolerance) {
+  const PoseEstimator estimator(box_reference(kBox));
+  const Eigen::Vector3d eye(-2.2, -0.8, 1.1);
+  int k = 0;
+  for (const Eigen::Vector3d rpy : {Eigen::Vector3d(0, 0, 25), Eigen::Vector3d(25, 0, -60),
+                                    Eigen::Vector3d(90, 0, 10), Eigen::Vector3d(15, 30, 140)}) {
+    const Eigen::Isometry3d truth = pose_from_xyz_rpy_deg({0.0, 0.0, 0.3}, rpy);
+    const PoseResult r = estimator.estimate(rendered_box(truth, eye, 10 + k++));
+    ASSERT_TRUE(r.ok()) << r.reason;
+    const PoseError e = pose_error(r.pose->W_T_O, truth, estimator.reference().symmetries);
+    EXPECT_LT(e.rotation_deg, 5.0) << "rpy " << rpy.transpose();
+    EXPECT_LT(e.position_m, 0.03) << "rpy " << rpy.transpose();
+  }
+}
+
+TEST(PoseEstimator, SymmetricBoxIsReportedNearestTheReference) {
+  // Turned by 175 deg about z, the box looks as if turned by -5 deg: the estimate must be the -5.
+  PoseReference ref = box_reference(kBox);
+  EXPECT_EQ(ref.symmetries.size(), 3u);  // half turns about x, y and z
+  const Eigen::Isometry3d truth = pose_from_xyz_rpy_deg({1.0, 0.5, 0.125}, {0, 0, 175});
+  const PoseResult r = PoseEstimator(ref).estimate(visible_model(ref, truth, {-2.0, 0.3, 1.2}));
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_NEAR(rpy_deg_from_rotation(r.pose->W_T_O.linear()).z(), -5.0, 1.0);
+  EXPECT_EQ(r.equivalent.size(), 4u);
+  EXPECT_LT(pose_error(r.pose->W_T_O, truth, ref.symmetries).rotation_deg, 1.0);
+  // Without the symmetry rule the plain error is the 180 deg it cannot see.
+  EXPECT_GT(pose_error(r.pose->W_T_O, truth).rotation_deg, 170.0);
+}
+
+TEST(PoseEstimator, CubeHasTwentyFourEquivalentOrientations) {
+  EXPECT_EQ(box_reference({0.3, 0.3, 0.3}).symmetries.size(), 23u);
+  EXPECT_EQ(box_reference({0.3, 0.3, 0.5}).symmetries.size(), 7u);
+}
+
+TEST(PoseEstimator, NearlyEmptyCropGivesNoPoseWithAReason) {
+  const PoseEstimator estimator(box_reference(kBox));
+  const PoseResult none = estimator.estimate({});
+  EXPECT_FALSE(none.ok());
+  EXPECT_NE(none.reason.find("too few points"), std::string::npos) << none.reason;
+  std::vector<Eigen::Vector3f> few;
+  for (int i = 0; i < 12; ++i) few.emplace_back(0.01f * i, 0.0f, 0.2f);
+  few.emplace_back(std::nanf(""), 0.0f, 0.0f);
+  const PoseResult r = estimator.estimate(few);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.reason.find("too few points: 12"), std::string::npos) << r.reason;
+}
+
+TEST(PoseEstimator, SomethingElseInTheCropGivesFitnessTooLow) {
+  // A sphere is not the box: no orientation explains it, and the estimator must say so.
+  std::vector<Eigen::Vector3f> sphere;
+  for (int i = 0; i < 2000; ++i) {
+    const double z = -1.0 + 2.0 * (i + 0.5) / 2000.0, a = i * 2.399963;
+    const double r = std::sqrt(1.0 - z * z);
+    sphere.emplace_back(0.6f * static_cast<float>(r * std::cos(a)), 0.6f * static_cast<float>(r * std::sin(a)),
+                        0.6f * static_cast<float>(z));
+  }
+  const PoseResult r = PoseEstimator(box_reference(kBox)).estimate(sphere);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.reason.find("fitness too low"), std::string::npos) << r.reason;
+}
+
+TEST(PoseEstimator, IsDeterministic) {
+  const PoseEstimator estimator(box_reference(kBox));
+  const auto pts = rendered_box(pose_from_xyz_rpy_deg({0, 0, 0.2}, {10, 5, 33}), {-2.5, 0.4, 1.2}, 3);
+  const PoseResult a = estimator.estimate(pts), b = estimator.estimate(pts);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_TRUE(a.pose->W_T_O.isApprox(b.pose->W_T_O, 0.0));
+}
+
+TEST(HingeAngle, IsTheTurnAboutTheAxisWithItsSign) {
+  const Hinge up{{1.0, 2.0, 0.0}, {0, 0, 1}};
+  const Eigen::Isometry3d closed = pose_from_xyz_rpy_deg({1.0, 2.0, 0.0}, {0, 0, 90});
+  const Eigen::Isometry3d open = pose_from_xyz_rpy_deg({1.0, 2.0, 0.0}, {0, 0, 121});
+  EXPECT_NEAR(hinge_angle_deg(open, closed, up), 31.0, 1e-9);
+  EXPECT_NEAR(hinge_angle_deg(open, closed, Hinge{up.point, {0, 0, -1}}), -31.0, 1e-9);
+  // A tilt off the axis does not count as opening.
+  const Eigen::Isometry3d tilted = pose_from_xyz_rpy_deg({1.0, 2.0, 0.0}, {2, 1, 121});
+  EXPECT_NEAR(hinge_angle_deg(tilted, closed, up), 31.0, 0.1);
+}
+
+TEST(HingeAngle, DoorLeafAngleFromRenderedFrames) {
+  const synth::DoorGeometry g;
+  const Eigen::Isometry3d W_T_F = pose_from_xyz_rpy_deg({2.0, 0.0, 0.0}, {0, 0, 0});
+  PoseReference ref = test::door_leaf_reference(true);
+  ref.W_T_O = synth::door_leaf_pose(W_T_F, 0.0, g);
+  const Hinge hinge{ref.W_T_O.translation(), Eigen::Vector3d::UnitZ()};
+  PoseOptions options;
+  options.hinge = HingeConstraint{hinge};
+  const PoseEstimator estimator(ref, options);
+  int k = 0;
+  for (double truth : {0.0, 7.0, 31.0, 58.0, 88.0}) {
+    synth::Scene scene;
+    synth::add_door(scene, W_T_F, truth, g);
+    const Eigen::Isometry3d W_T_S = test::look_at(W_T_F * Eigen::Vector3d(0.6, -2.7, 1.05), W_T_F * Eigen::Vector3d(0, 0.3, 1.0));
+    std::mt19937_64 rng(100 + k++);
+    const Frame f = synth::render(scene, W_T_S, synth::SensorModel{}, rng);
+    AreaBox area;
+    area.center = W_T_F * Eigen::Vector3d(0.03, 0.40, 1.125);
+    area.size = {1.3, 1.3, 2.15};
+    const PoseResult r = estimator.estimate(crop_to_area(f.points, f.W_T_S, area));
+    ASSERT_TRUE(r.ok()) << r.reason;
+    ASSERT_TRUE(r.pose->angle_deg.has_value());
+    EXPECT_NEAR(*r.pose->angle_deg, truth, 2.0);
+    EXPECT_NEAR(hinge_angle_deg(r.pose->W_T_O, ref.W_T_O, hinge), *r.pose->angle_deg, 1e-6);
+  }
+}
+
+TEST(PoseReference, RecordedReferenceFindsItsOwnRecordingAndATurnOfIt) {
+  // A reference recorded from a frame (world points, no normals), then the box turned by 10 deg.
+  const Eigen::Isometry3d W_T_O = pose_from_xyz_rpy_deg({0.0, 0.0, 0.125}, {0, 0, 20});
+  const Eigen::Vector3d eye(-2.0, -0.5, 1.2);
+  const PoseReference ref = reference_from_world_points(rendered_box(W_T_O, eye, 1), W_T_O, "recorded");
+  PoseOptions options;
+  options.search = RotationSearch::nearby;
+  const PoseEstimator estimator(ref, options);
+  const Eigen::Isometry3d turned = pose_from_xyz_rpy_deg({0.0, 0.0, 0.125}, {0, 0, 30});
+  const PoseResult r = estimator.estimate(rendered_box(turned, eye, 2));
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_NEAR(rotation_angle_deg(W_T_O.linear(), r.pose->W_T_O.linear()), 10.0, 2.0);
+}
+
+TEST(PoseReference, BadInputIsRefusedWithAMessage) {
+  EXPECT_THROW((void)box_reference({0.4, 0.0, 0.2}), Error);
+  PoseReference tiny;
+  tiny.points = {{0, 0, 0}, {1, 0, 0}};
+  EXPECT_THROW(PoseEstimator{tiny}, Error);
+  PoseOptions bad;
+  bad.voxel = 0.0;
+  EXPECT_THROW((PoseEstimator{box_reference(kBox), bad}), Error);
+  EXPECT_THROW((void)read_reference_cloud("/nonexistent/ref.pcd"), Error);
+}
+
+}  // namespace
+}  // namespace cbostm
