@@ -1,3 +1,28 @@
-# Sources of this part are added to the cbostm library target.
+# The peers cbostm is compared with (docs/peers.md). ESF + nearest neighbour needs PCL's features
+# module, always there; PointNet needs libtorch and is built only when it is found.
+find_package(PCL 1.10 REQUIRED COMPONENTS features)
 target_sources(cbostm PRIVATE
+  esf.cpp
+  compare.cpp
+  compare_report.cpp
+  pointnet_input.cpp
 )
+target_link_libraries(cbostm PRIVATE ${PCL_FEATURES_LIBRARIES})
+
+option(CBOSTM_WITH_POINTNET "Build the PointNet peer when libtorch (Debian: libtorch-dev) is found" ON)
+# libtorch's imported targets name each other in generator expressions that are evaluated where
+# cbostm is defined (src/), so they must be global: find_package(... GLOBAL) needs CMake 3.24.
+if(CBOSTM_WITH_POINTNET AND CMAKE_VERSION VERSION_GREATER_EQUAL 3.24)
+  find_package(Torch QUIET GLOBAL)
+endif()
+if(CBOSTM_WITH_POINTNET AND Torch_FOUND)
+  message(STATUS "cbostm: PointNet peer with libtorch ${Torch_VERSION}")
+  target_sources(cbostm PRIVATE pointnet_torch.cpp)
+  # libtorch only in this one file: its headers as system headers, its flags on it alone.
+  set_source_files_properties(pointnet_torch.cpp PROPERTIES COMPILE_OPTIONS "${TORCH_CXX_FLAGS}")
+  target_include_directories(cbostm SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+  target_link_libraries(cbostm PRIVATE ${TORCH_LIBRARIES})
+else()
+  message(STATUS "cbostm: PointNet peer not built (no libtorch)")
+  target_sources(cbostm PRIVATE pointnet_unavailable.cpp)
+endif()

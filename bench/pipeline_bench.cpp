@@ -1,0 +1,290 @@
+// The per-frame work of cbostm against the same work done the PCL way, on one simulated 640x480
+// frame, in one binary and one run, so the ratios are measured on one machine at one time.
+//
+//   read_once          the limit: read every point once (sum of coordinates), nothing else
+//   cbostm_signature   register + crop + voxelise + signature in one pass (count_area_occupancy)
+//   cbostm_classify    the whole classify of one object (SiteClassifier::classify, only = door)
+//   cbostm_classify_6  classify of all six objects of the site from one frame
+//   pcl_*              transformPointCloud / CropBox / VoxelGrid, then the same bits and matching
+//
+// Every PCL variant checks that its occupied bits equal ours and stops with an error otherwise.
+#include <cbostm/classifier.hpp>
+#include <cbostm/occupancy.hpp>
+#include <cbostm/recorder.hpp>
+#include <cbostm/site.hpp>
+#include <cbostm/synth/world.hpp>
+#include <cbostm/template_store.hpp>
+
+#include <benchmark/benchmark.h>
+#include <pcl/common/transforms.h>
+#include <pcl/filters/crop_box.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using cbostm::synth::FrameRequest;
+using cbostm::synth::Split;
+
+const char* const kObject = "door_101";
+
+// One simulated site: the standard world, its site file, two templates per label of every object,
+// and the test frame of a closed door that all benchmarks read.
+struct Fixture {
+  fs::path dir;
+  cbostm::Site site;
+  std::unique_ptr<cbostm::TemplateStore> store;
+  std::unique_ptr<cbostm::SiteClassifier> classifier;
+  cbostm::Frame frame;
+  pcl::PointCloud<pcl::PointXYZ> cloud;  // the same frame as a PCL user holds it
+  std::size_t nan_points = 0;
+
+  Fixture() {
+    dir = fs::temp_directory_path() / ("cbostm_pipeline_bench_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const cbostm::synth::World world = cbostm::synth::standard_world();
+    std::ofstream(dir / "site.yaml") << cbostm::synth::site_yaml(world);
+    site = cbostm::load_site(dir / "site.yaml");
+    store = std::make_unique<cbostm::TemplateStore>(dir / "templates");
+    std::uint64_t seed = 100;
+    for (const auto& o : site.objects)
+      for (const auto& label : o.labels) {
+        if (label == "obstructed") continue;  // inferred by elimination, never recorded
+        for (int k = 0; k < 2; ++k) {
+          FrameRequest req;
+          req.object = o.id;
+          req.label = label;
+          req.seed = ++seed;
+          req.split = Split::train;
+          const auto f = cbostm::synth::render_object_frame(world, req);
+          (void)store->add(cbostm::record_template(f.frame, f.frame.W_T_S, o, label, "r1", "2026-12-12T00:00:00Z"));
+        }
+      }
+    classifier = std::make_unique<cbostm::SiteClassifier>(site, *store);
+    FrameRequest req;
+    req.object = kObject;
+    req.label = "closed";
+    req.seed = 7;
+    frame = cbostm::synth::render_object_frame(world, req).frame;
+    cloud.width = frame.width;
+    cloud.height = frame.height;
+    cloud.is_dense = false;
+    cloud.resize(frame.size());
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+      const auto& p = frame.points[i];
+      cloud[i] = pcl::PointXYZ(p.x(), p.y(), p.z());
+      if (!p.allFinite()) ++nan_points;
+    }
+  }
+  ~Fixture() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  [[nodiscard]] const cbostm::ObjectSpec& object() const { return site.object(kObject); }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+void frame_counters(benchmark::State& state, const Fixture& f) {
+  state.counters["points"] = static_cast<double>(f.frame.size());
+  state.counters["nan_share"] = static_cast<double>(f.nan_points) / static_cast<double>(f.frame.size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * f.frame.size()));
+}
+
+// The box corner frame C (origin at the area's minimum corner, axes along its edges), which is
+// where PCL's origin-aligned VoxelGrid must be for its cells to be ours.
+Eigen::Isometry3d W_T_C(const cbostm::AreaBox& area) {
+  Eigen::Isometry3d T = area.W_T_A();
+  T.translate(-area.size / 2.0);
+  return T;
+}
+
+// Bits of the PCL way: a voxel is occupied when it has a centroid, i.e. min_points points.
+cbostm::Signature bits_from_centroids(const pcl::PointCloud<pcl::PointXYZ>& centroids, const cbostm::ObjectSpec& o) {
+  cbostm::Signature s(o.grid.cells());
+  const Eigen::Vector3d leaf = o.area.size.cwiseQuotient(Eigen::Vector3d(o.grid.nx, o.grid.ny, o.grid.nz));
+  for (const auto& c : centroids) {
+    const int x = static_cast<int>(std::floor(c.x / leaf.x()));
+    const int y = static_cast<int>(std::floor(c.y / leaf.y()));
+    const int z = static_cast<int>(std::floor(c.z / leaf.z()));
+    if (x >= 0 && x < o.grid.nx && y >= 0 && y < o.grid.ny && z >= 0 && z < o.grid.nz) s.set(o.grid.index(x, y, z));
+  }
+  return s;
+}
+
+pcl::VoxelGrid<pcl::PointXYZ> voxel_grid(const cbostm::ObjectSpec& o) {
+  pcl::VoxelGrid<pcl::PointXYZ> vg;
+  const Eigen::Vector3d leaf = o.area.size.cwiseQuotient(Eigen::Vector3d(o.grid.nx, o.grid.ny, o.grid.nz));
+  vg.setLeafSize(static_cast<float>(leaf.x()), static_cast<float>(leaf.y()), static_cast<float>(leaf.z()));
+  vg.setMinimumPointsNumberPerVoxel(o.min_points);
+  return vg;
+}
+
+// PCL way 1: move the whole frame into C, crop to the box, voxelise.
+cbostm::Signature pcl_transform_crop_voxel(const pcl::PointCloud<pcl::PointXYZ>& cloud, const cbostm::ObjectSpec& o,
+                                           const Eigen::Isometry3d& W_T_S) {
+  const Eigen::Affine3f C_T_S((W_T_C(o.area).inverse() * W_T_S).matrix().cast<float>());
+  auto moved = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  pcl::transformPointCloud(cloud, *moved, C_T_S);
+  auto cropped = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  pcl::CropBox<pcl::PointXYZ> crop;
+  crop.setMin(Eigen::Vector4f(0, 0, 0, 1));
+  crop.setMax(Eigen::Vector4f(static_cast<float>(o.area.size.x()), static_cast<float>(o.area.size.y()),
+                              static_cast<float>(o.area.size.z()), 1));
+  crop.setInputCloud(moved);
+  crop.filter(*cropped);
+  pcl::PointCloud<pcl::PointXYZ> centroids;
+  auto vg = voxel_grid(o);
+  vg.setInputCloud(cropped);
+  vg.filter(centroids);
+  return bits_from_centroids(centroids, o);
+}
+
+// PCL way 2: CropBox with its own transform on the sensor cloud (no full copy), then move only the
+// cropped points and voxelise.
+cbostm::Signature pcl_cropbox_transform_voxel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
+                                              const cbostm::ObjectSpec& o, const Eigen::Isometry3d& W_T_S) {
+  const Eigen::Affine3f C_T_S((W_T_C(o.area).inverse() * W_T_S).matrix().cast<float>());
+  pcl::CropBox<pcl::PointXYZ> crop;
+  crop.setMin(Eigen::Vector4f(0, 0, 0, 1));
+  crop.setMax(Eigen::Vector4f(static_cast<float>(o.area.size.x()), static_cast<float>(o.area.size.y()),
+                              static_cast<float>(o.area.size.z()), 1));
+  crop.setTransform(C_T_S);
+  crop.setInputCloud(cloud);
+  pcl::PointCloud<pcl::PointXYZ> cropped_S;
+  crop.filter(cropped_S);
+  auto cropped = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  pcl::transformPointCloud(cropped_S, *cropped, C_T_S);
+  pcl::PointCloud<pcl::PointXYZ> centroids;
+  auto vg = voxel_grid(o);
+  vg.setInputCloud(cropped);
+  vg.filter(centroids);
+  return bits_from_centroids(centroids, o);
+}
+
+cbostm::Signature our_bits(const Fixture& f) {
+  const auto& o = f.object();
+  const auto occ = cbostm::count_area_occupancy(f.frame.points, f.frame.W_T_S, o.area, o.grid);
+  return cbostm::signature_from_counts(occ.counts, o.min_points);
+}
+
+// Both ways must give the same voxels; a point exactly on a cell face may round either way in
+// float, so up to one bit may differ and is reported.
+bool check_same_bits(benchmark::State& state, const cbostm::Signature& ours, const cbostm::Signature& theirs) {
+  const std::size_t differ = ours.size() - cbostm::agreeing_bits(ours, theirs);
+  state.counters["occupied"] = static_cast<double>(ours.count());
+  state.counters["bits_differ"] = static_cast<double>(differ);
+  if (differ > 1 || ours.count() == 0) {
+    state.SkipWithError(("PCL occupancy disagrees with cbostm: " + std::to_string(differ) + " bits").c_str());
+    return false;
+  }
+  return true;
+}
+
+void BM_read_once(benchmark::State& state) {
+  const Fixture& f = fixture();
+  for (auto _ : state) {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (const auto& p : f.frame.points) sum += p;  // NaN poisons the sum, but every point is read
+    benchmark::DoNotOptimize(sum);
+  }
+  frame_counters(state, f);
+}
+
+void BM_cbostm_signature(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const auto& o = f.object();
+  for (auto _ : state) {
+    const auto occ = cbostm::count_area_occupancy(f.frame.points, f.frame.W_T_S, o.area, o.grid);
+    auto s = cbostm::signature_from_counts(occ.counts, o.min_points);
+    benchmark::DoNotOptimize(s);
+  }
+  state.counters["occupied"] = static_cast<double>(our_bits(f).count());
+  frame_counters(state, f);
+}
+
+void BM_cbostm_classify(benchmark::State& state) {
+  Fixture& f = fixture();
+  std::string label;
+  for (auto _ : state) {
+    const auto c = f.classifier->classify(f.frame, f.frame.W_T_S, std::string(kObject));
+    label = c.front().label;
+    benchmark::DoNotOptimize(label);
+  }
+  if (label != "closed") return state.SkipWithError(("classified the closed door as " + label).c_str());
+  frame_counters(state, f);
+}
+
+void BM_cbostm_classify_6(benchmark::State& state) {
+  Fixture& f = fixture();
+  std::size_t seen = 0;
+  for (auto _ : state) {
+    const auto all = f.classifier->classify(f.frame, f.frame.W_T_S);
+    seen = all.size();
+    benchmark::DoNotOptimize(seen);
+  }
+  state.counters["objects"] = static_cast<double>(f.site.objects.size());
+  state.counters["in_view"] = static_cast<double>(seen);
+  frame_counters(state, f);
+}
+
+void BM_pcl_transform_crop_voxel(benchmark::State& state) {
+  const Fixture& f = fixture();
+  if (!check_same_bits(state, our_bits(f), pcl_transform_crop_voxel(f.cloud, f.object(), f.frame.W_T_S))) return;
+  for (auto _ : state) {
+    auto s = pcl_transform_crop_voxel(f.cloud, f.object(), f.frame.W_T_S);
+    benchmark::DoNotOptimize(s);
+  }
+  frame_counters(state, f);
+}
+
+void BM_pcl_cropbox_transform_voxel(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const auto cloud = std::make_shared<const pcl::PointCloud<pcl::PointXYZ>>(f.cloud);
+  if (!check_same_bits(state, our_bits(f), pcl_cropbox_transform_voxel(cloud, f.object(), f.frame.W_T_S))) return;
+  for (auto _ : state) {
+    auto s = pcl_cropbox_transform_voxel(cloud, f.object(), f.frame.W_T_S);
+    benchmark::DoNotOptimize(s);
+  }
+  frame_counters(state, f);
+}
+
+// The whole classify of one object with PCL doing the preprocessing: what a PCL user would run.
+void BM_pcl_classify(benchmark::State& state) {
+  Fixture& f = fixture();
+  const auto& o = f.object();
+  const auto templates = f.store->for_object(o.id);
+  const double threshold = f.classifier->threshold(o.id);
+  std::string label;
+  for (auto _ : state) {
+    const auto s = pcl_transform_crop_voxel(f.cloud, o, f.frame.W_T_S);
+    label = cbostm::classify_signature(s, s.count(), o, templates, threshold).label;
+    benchmark::DoNotOptimize(label);
+  }
+  if (label != "closed") return state.SkipWithError(("classified the closed door as " + label).c_str());
+  frame_counters(state, f);
+}
+
+BENCHMARK(BM_read_once)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_signature)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_classify)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_classify_6)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_pcl_transform_crop_voxel)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_pcl_cropbox_transform_voxel)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_pcl_classify)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
