@@ -8,6 +8,14 @@ packages=(
   libeigen3-dev libpcl-dev libyaml-cpp-dev libcli11-dev libfmt-dev libsqlite3-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# --with-peers: libtorch for the PointNet peer (docs/peers.md), and an optimised BLAS, without
+# which libtorch falls back to the reference BLAS and trains several times slower.
+for arg in "$@"; do
+  case "$arg" in
+    --with-peers) packages+=(libtorch-dev libopenblas0-serial) ;;
+    *) echo "install-deps: unknown option $arg (known: --with-peers)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do
