@@ -94,6 +94,8 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
           req.robot = world.robots[static_cast<std::size_t>(i) % world.robots.size()].name;
           req.seed = mix_seed(stream, static_cast<std::uint64_t>(i));
           req.split = split;
+          // Train frames take the label's set-ups in turn, each robot seeing every one.
+          if (split == Split::train) req.variant = i / static_cast<int>(world.robots.size());
           req.stamp = o.start_stamp + 2.0 * static_cast<double>(counter);
           req.sensor = o.sensor;
           req.person_probability = o.person_probability;

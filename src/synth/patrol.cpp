@@ -65,6 +65,7 @@ PatrolSummary write_patrol(const PatrolOptions& o) {
         req.robot = world.robots[static_cast<std::size_t>(i) % world.robots.size()].name;
         req.seed = mix_seed(stream, static_cast<std::uint64_t>(i));
         req.split = Split::train;
+        req.variant = i / static_cast<int>(world.robots.size());
         req.stamp = o.start_stamp - 3600.0 + 2.0 * static_cast<double>(counter);  // the hour before the patrol
         req.sensor = o.sensor;
         req.clutter_probability = o.clutter_probability;

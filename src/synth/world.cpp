@@ -240,7 +240,8 @@ World standard_world(const std::vector<std::string>& models, int robots, std::ui
   return world;
 }
 
-ObjectState sample_state(const ObjectSetup& object, const std::string& label, Split split, std::mt19937_64& rng) {
+ObjectState sample_state(const ObjectSetup& object, const std::string& label, Split split, std::mt19937_64& rng,
+                         int variant) {
   if (std::find(object.labels.begin(), object.labels.end(), label) == object.labels.end()) {
     std::string known;
     for (const auto& l : object.labels) known += (known.empty() ? "" : ", ") + l;
@@ -267,7 +268,8 @@ ObjectState sample_state(const ObjectSetup& object, const std::string& label, Sp
     case Model::window: {
       if (label == "open") {
         const double lo = split == Split::train ? 15.0 : 8.0;
-        const int which = static_cast<int>(uniform(rng) * 3.0);  // left, right or both
+        const int pick = static_cast<int>(uniform(rng) * 3.0);
+        const int which = variant >= 0 ? variant % 3 : pick;  // left, right or both
         if (which != 1) s.left = {true, between(lo, 90.0)};
         if (which != 0) s.right = {true, between(lo, 90.0)};
       }
@@ -362,7 +364,7 @@ SynthFrame render_object_frame(const World& world, const FrameRequest& req) {
   auto between = [&](double a, double b) { return a + (b - a) * uniform(rng); };
 
   SynthFrame out;
-  out.truth.state = req.state ? *req.state : sample_state(object, req.label, req.split, rng);
+  out.truth.state = req.state ? *req.state : sample_state(object, req.label, req.split, rng, req.variant);
   Scene scene = world.building;
   add_object(scene, object, out.truth.state, rng);
   for (const ObjectSetup& other : world.objects) {

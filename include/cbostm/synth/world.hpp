@@ -92,8 +92,10 @@ struct ObjectState {
 // A state with that label. Train frames stay near a label's nominal value (a door set at 45 deg to
 // record a template); test frames spread over everything the label stands for (a door at any angle
 // nearest 45 deg). `obstructed` is refused for train: it is inferred by elimination.
+// `variant` >= 0 picks a label's set-up in turn instead of at random (window open: left, right,
+// both sashes), so that a few templates cover them all.
 [[nodiscard]] ObjectState sample_state(const ObjectSetup& object, const std::string& label, Split split,
-                                       std::mt19937_64& rng);
+                                       std::mt19937_64& rng, int variant = -1);
 // Adds the object in that state to the scene.
 void add_object(Scene& scene, const ObjectSetup& object, const ObjectState& state, std::mt19937_64& rng);
 
@@ -120,6 +122,7 @@ struct FrameRequest {
   std::uint64_t seed = 1;  // everything random in the frame follows from it
   Split split = Split::test;
   double stamp = 1765540800.0;  // [s since epoch]
+  int variant = -1;                  // see sample_state
   std::optional<ObjectState> state;  // render this state instead of sampling one for `label`
   std::map<std::string, ObjectState> other_states;  // states of other objects (by id); the rest are random
   SensorModel sensor;
