@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace cbostm {
@@ -19,23 +20,68 @@ double median_of(std::vector<double> v) {
 
 }  // namespace
 
-double match_score(const Signature& s, const Signature& t, Scoring scoring) {
+VoxelWeights learn_voxel_weights(const ObjectSpec& object, const std::vector<const Template*>& templates) {
+  const std::size_t n = object.grid.cells();
+  std::vector<std::vector<double>> rate(object.labels.size(), std::vector<double>(n, 0.0));
+  std::vector<std::size_t> count(object.labels.size(), 0);
+  for (const Template* t : templates) {
+    const auto it = std::find(object.labels.begin(), object.labels.end(), t->label);
+    if (it == object.labels.end() || t->bits.size() != n) continue;
+    const auto l = static_cast<std::size_t>(it - object.labels.begin());
+    ++count[l];
+    for (std::size_t i = 0; i < n; ++i) rate[l][i] += t->bits.test(i) ? 1.0 : 0.0;
+  }
+  // A floor keeps every voxel in play, so a frame unlike every template (an obstruction) still
+  // scores low wherever it differs.
+  constexpr double kFloor = 0.02;
+  VoxelWeights w(n, static_cast<float>(kFloor));
+  std::size_t labels = 0;
+  for (std::size_t l = 0; l < count.size(); ++l) labels += count[l] > 0;
+  if (labels < 2) return w;
+  for (std::size_t i = 0; i < n; ++i) {
+    double mean = 0.0, sq = 0.0;
+    for (std::size_t l = 0; l < count.size(); ++l) {
+      if (!count[l]) continue;
+      const double r = rate[l][i] / static_cast<double>(count[l]);
+      mean += r;
+      sq += r * r;
+    }
+    mean /= static_cast<double>(labels);
+    w[i] = static_cast<float>(kFloor + std::max(0.0, sq / static_cast<double>(labels) - mean * mean));
+  }
+  return w;
+}
+
+double match_score(const Signature& s, const Signature& t, Scoring scoring, const VoxelWeights* weights) {
   if (s.size() != t.size() || s.size() == 0) return 0.0;
   if (scoring == Scoring::jaccard) {
     const std::size_t u = union_bits(s, t);
     return u == 0 ? 1.0 : static_cast<double>(common_bits(s, t)) / static_cast<double>(u);
   }
+  if (scoring == Scoring::discriminative && weights && weights->size() == s.size()) {
+    // Visit only the differing bits: there are few of them when it matters.
+    double total = 0.0;
+    for (float w : *weights) total += w;
+    double differ = 0.0;
+    const auto& ws = s.words();
+    const auto& wt = t.words();
+    for (std::size_t k = 0; k < ws.size(); ++k)
+      for (std::uint64_t x = ws[k] ^ wt[k]; x; x &= x - 1)
+        differ += (*weights)[k * 64 + static_cast<std::size_t>(std::countr_zero(x))];
+    return total > 0.0 ? 1.0 - differ / total : 1.0;
+  }
   return static_cast<double>(agreeing_bits(s, t)) / static_cast<double>(s.size());
 }
 
-std::optional<double> auto_reject_threshold(const ObjectSpec& object, const std::vector<const Template*>& templates) {
+std::optional<double> auto_reject_threshold(const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                            const VoxelWeights* weights) {
   // Leave-one-out: how well does each template match its own label without itself? Those scores
   // are what a genuine frame of a known state can be expected to reach.
   std::vector<double> loo;
   for (const Template* t : templates) {
     double best = -1.0;
     for (const Template* u : templates)
-      if (u != t && u->label == t->label) best = std::max(best, match_score(t->bits, u->bits, object.scoring));
+      if (u != t && u->label == t->label) best = std::max(best, match_score(t->bits, u->bits, object.scoring, weights));
     if (best >= 0.0) loo.push_back(best);
   }
   if (loo.empty()) return std::nullopt;
@@ -51,7 +97,8 @@ std::optional<double> auto_reject_threshold(const ObjectSpec& object, const std:
 }
 
 Classification classify_signature(const Signature& signature, std::size_t points, const ObjectSpec& object,
-                                  const std::vector<const Template*>& templates, double reject_threshold) {
+                                  const std::vector<const Template*>& templates, double reject_threshold,
+                                  const VoxelWeights* weights) {
   Classification c;
   c.object_id = object.id;
   c.model = object.model;
@@ -69,7 +116,7 @@ Classification classify_signature(const Signature& signature, std::size_t points
       throw Error(fmt::format("{}: grid: {} bits, but object '{}' has {}", t->file.string(), t->bits.size(), object.id,
                               signature.size()));
     auto& b = best[static_cast<std::size_t>(it - object.labels.begin())];
-    b = std::max(b, match_score(signature, t->bits, object.scoring));
+    b = std::max(b, match_score(signature, t->bits, object.scoring, weights));
   }
   std::size_t win = best.size();
   std::size_t second = best.size();
@@ -94,29 +141,44 @@ Classification classify_signature(const Signature& signature, std::size_t points
   return c;
 }
 
-SiteClassifier::SiteClassifier(const Site& site, TemplateStore& store) : site_(site), store_(store) { refresh(); }
-
-void SiteClassifier::refresh() {
-  if (!store_.refresh(site_) && !thresholds_.empty()) return;
-  thresholds_.clear();
-  for (const auto& o : site_.objects) {
-    double t = 0.0;
-    if (o.reject_below.kind == RejectRule::Kind::fixed) t = o.reject_below.threshold;
-    if (o.reject_below.kind == RejectRule::Kind::automatic) t = auto_reject_threshold(o, store_.for_object(o.id)).value_or(0.0);
-    thresholds_[o.id] = t;
+ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Template*> templates)
+    : object_(&object), templates_(std::move(templates)) {
+  if (object.scoring == Scoring::discriminative) weights_ = learn_voxel_weights(object, templates_);
+  const VoxelWeights* w = weights_.empty() ? nullptr : &weights_;
+  if (object.reject_below.kind == RejectRule::Kind::fixed) threshold_ = object.reject_below.threshold;
+  if (object.reject_below.kind == RejectRule::Kind::automatic) {
+    const auto t = auto_reject_threshold(object, templates_, w);
+    auto_unavailable_ = !t.has_value();
+    threshold_ = t.value_or(0.0);
   }
 }
 
+Classification ObjectMatcher::classify(const Signature& signature, std::size_t points) const {
+  return classify_signature(signature, points, *object_, templates_, threshold_, weights_.empty() ? nullptr : &weights_);
+}
+
+Classification ObjectMatcher::classify(const Frame& frame, const Eigen::Isometry3d& W_T_S) const {
+  const AreaOccupancy occ = count_area_occupancy(frame.points, W_T_S, object_->area, object_->grid);
+  return classify(signature_from_counts(occ.counts, object_->min_points), occ.points_in_area);
+}
+
+SiteClassifier::SiteClassifier(const Site& site, TemplateStore& store) : site_(site), store_(store) { refresh(); }
+
+void SiteClassifier::refresh() {
+  if (!store_.refresh(site_) && loaded_) return;
+  matchers_.clear();
+  for (const auto& o : site_.objects) matchers_.emplace(o.id, ObjectMatcher(o, store_.for_object(o.id)));
+  loaded_ = true;
+}
+
 double SiteClassifier::threshold(const std::string& object_id) const {
-  const auto it = thresholds_.find(object_id);
-  return it == thresholds_.end() ? 0.0 : it->second;
+  const auto it = matchers_.find(object_id);
+  return it == matchers_.end() ? 0.0 : it->second.threshold();
 }
 
 Classification SiteClassifier::classify_object(const Frame& frame, const Eigen::Isometry3d& W_T_S,
                                                const ObjectSpec& object) {
-  const AreaOccupancy occ = count_area_occupancy(frame.points, W_T_S, object.area, object.grid);
-  return classify_signature(signature_from_counts(occ.counts, object.min_points), occ.points_in_area, object,
-                            store_.for_object(object.id), threshold(object.id));
+  return matchers_.at(object.id).classify(frame, W_T_S);
 }
 
 std::vector<Classification> SiteClassifier::classify(const Frame& frame, const Eigen::Isometry3d& W_T_S,
@@ -127,12 +189,11 @@ std::vector<Classification> SiteClassifier::classify(const Frame& frame, const E
     return out;
   }
   for (const auto& o : site_.objects) {
+    const ObjectMatcher& m = matchers_.at(o.id);
+    if (m.templates().empty()) continue;  // nothing recorded for it yet: nothing to say
     const AreaOccupancy occ = count_area_occupancy(frame.points, W_T_S, o.area, o.grid);
     if (occ.points_in_area < std::max<std::size_t>(o.min_area_points, 1)) continue;  // not in view
-    const auto templates = store_.for_object(o.id);
-    if (templates.empty()) continue;  // nothing recorded for it yet: nothing to say
-    out.push_back(classify_signature(signature_from_counts(occ.counts, o.min_points), occ.points_in_area, o, templates,
-                                     threshold(o.id)));
+    out.push_back(m.classify(signature_from_counts(occ.counts, o.min_points), occ.points_in_area));
   }
   return out;
 }

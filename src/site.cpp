@@ -155,7 +155,8 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
     const std::string s = r.string(node, "score");
     if (s == "agreement") o.scoring = Scoring::agreement;
     else if (s == "jaccard") o.scoring = Scoring::jaccard;
-    else r.fail(node["score"], "score", fmt::format("'{}' is not agreement or jaccard", s));
+    else if (s == "discriminative") o.scoring = Scoring::discriminative;
+    else r.fail(node["score"], "score", fmt::format("'{}' is not agreement, jaccard or discriminative", s));
   }
   if (const YAML::Node st = node["states"]; st.IsDefined()) {
     if (!st.IsMap()) r.fail(st, "states", "expected a map label -> state, e.g. { open_45: open }");
@@ -189,7 +190,13 @@ std::string known_names(const std::vector<Named>& items, std::string Named::*nam
 
 }  // namespace
 
-const char* to_string(Scoring s) { return s == Scoring::jaccard ? "jaccard" : "agreement"; }
+const char* to_string(Scoring s) {
+  switch (s) {
+    case Scoring::jaccard: return "jaccard";
+    case Scoring::discriminative: return "discriminative";
+    default: return "agreement";
+  }
+}
 
 bool ObjectSpec::has_label(const std::string& label) const {
   return std::find(labels.begin(), labels.end(), label) != labels.end();

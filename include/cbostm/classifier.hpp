@@ -33,27 +33,60 @@ struct Classification {
   std::optional<PoseEstimate> pose;
 };
 
+// Per-voxel weights for Scoring::discriminative, learnt from an object's templates: the variance
+// across labels of each voxel's occupancy rate (plus a small floor), so cells that look the same
+// in every state (the wall, the empty air) barely count and the cells that tell states apart do.
+using VoxelWeights = std::vector<float>;
+[[nodiscard]] VoxelWeights learn_voxel_weights(const ObjectSpec& object, const std::vector<const Template*>& templates);
+
 // Score of signature `s` against template bits `t` (same size) under `scoring`, in [0, 1].
-[[nodiscard]] double match_score(const Signature& s, const Signature& t, Scoring scoring);
+// Scoring::discriminative needs `weights` (one per bit); without them it is the agreement score.
+[[nodiscard]] double match_score(const Signature& s, const Signature& t, Scoring scoring,
+                                 const VoxelWeights* weights = nullptr);
 
 // The `auto` reject threshold from the templates themselves: for each template, its best score
 // against the other templates of the same label (leave-one-out); the threshold sits below that
 // distribution by a robust margin (docs/method.md). nullopt when no label has two templates.
 [[nodiscard]] std::optional<double> auto_reject_threshold(const ObjectSpec& object,
-                                                          const std::vector<const Template*>& templates);
+                                                          const std::vector<const Template*>& templates,
+                                                          const VoxelWeights* weights = nullptr);
 
 // Classifies one object from its signature. `templates` must all belong to `object`.
 [[nodiscard]] Classification classify_signature(const Signature& signature, std::size_t points,
                                                 const ObjectSpec& object,
                                                 const std::vector<const Template*>& templates,
-                                                double reject_threshold);
+                                                double reject_threshold, const VoxelWeights* weights = nullptr);
+
+// Everything one object needs to be classified, worked out once from its templates: the reject
+// threshold in force and, for the discriminative score, the voxel weights.
+class ObjectMatcher {
+ public:
+  ObjectMatcher(const ObjectSpec& object, std::vector<const Template*> templates);
+
+  [[nodiscard]] Classification classify(const Signature& signature, std::size_t points) const;
+  // Registers, crops, voxelises and classifies in one go.
+  [[nodiscard]] Classification classify(const Frame& frame, const Eigen::Isometry3d& W_T_S) const;
+
+  [[nodiscard]] const ObjectSpec& object() const { return *object_; }
+  [[nodiscard]] const std::vector<const Template*>& templates() const { return templates_; }
+  [[nodiscard]] double threshold() const { return threshold_; }
+  // True when reject_below is auto but no label has two templates, so nothing is rejected.
+  [[nodiscard]] bool auto_threshold_unavailable() const { return auto_unavailable_; }
+
+ private:
+  const ObjectSpec* object_;
+  std::vector<const Template*> templates_;
+  VoxelWeights weights_;
+  double threshold_ = 0.0;
+  bool auto_unavailable_ = false;
+};
 
 // The whole per-frame job for a site: each object whose area the frame covers (or just `only`).
 class SiteClassifier {
  public:
   SiteClassifier(const Site& site, TemplateStore& store);
 
-  // Re-reads the store if it changed and recomputes the `auto` thresholds.
+  // Re-reads the store if it changed and recomputes thresholds and weights.
   void refresh();
 
   [[nodiscard]] std::vector<Classification> classify(const Frame& frame, const Eigen::Isometry3d& W_T_S,
@@ -65,7 +98,8 @@ class SiteClassifier {
  private:
   const Site& site_;
   TemplateStore& store_;
-  std::map<std::string, double> thresholds_;
+  std::map<std::string, ObjectMatcher> matchers_;
+  bool loaded_ = false;
 };
 
 }  // namespace cbostm

@@ -1,6 +1,7 @@
 #pragma once
-// Reading and writing depth frames. PCD (ascii, binary, binary_compressed) and PLY go through PCL
-// inside the library; nothing of PCL shows here.
+// Reading and writing depth frames: PCD (ascii, binary, binary_compressed) and PLY. Headers are
+// checked by our own parser (for line numbers); binary data is decoded directly (PCL's LZF for
+// binary_compressed), ascii PCD and PLY go through PCL's readers. Nothing of PCL shows here.
 #include <cbostm/frame.hpp>
 
 #include <filesystem>

@@ -16,6 +16,7 @@ namespace cbostm {
 enum class Scoring {
   agreement,  // the seed's: fraction of all N bits on which the two agree (1-1 and 0-0)
   jaccard,    // occupied-weighted: |A and B| / |A or B|, blind to the many empty cells
+  discriminative,  // agreement with each voxel weighted by how much it tells the labels apart
 };
 [[nodiscard]] const char* to_string(Scoring s);
 

@@ -87,7 +87,7 @@ TEST(Site, ErrorsNameFileLineAndKey) {
       {"center: [4.0, 2.0, 1.05]", "center: [4.0, two, 1.05]", ":7: center: expected a number, found 'two'"},
       {"reject_below: 0.9", "reject_below: 1.5", ":18: reject_below: 1.5 is outside [0, 1]"},
       {"on_reject: obstructed", "on_reject: blocked", ":19: on_reject: 'blocked' is not one of the labels"},
-      {"score: jaccard", "score: hamming", ":20: score: 'hamming' is not agreement or jaccard"},
+      {"score: jaccard", "score: hamming", ":20: score: 'hamming' is not agreement, jaccard or discriminative"},
       {"id: ext_1", "id: door_101", "object 'door_101' is defined twice"},
       {"labels: [present, missing, obstructed]", "labels: [present, present]", "label 'present' appears twice"},
       {"labels: [present, missing, obstructed]", "labels: present", ":17: labels: expected a non-empty list"},

@@ -93,16 +93,11 @@ void run(const EvalOptions& o) {
 
   std::map<std::string, std::vector<const cbostm::Template*>> by_object;
   for (const auto& t : templates) by_object[t.object_id].push_back(&t);
-  std::map<std::string, double> thresholds;
+  std::map<std::string, cbostm::ObjectMatcher> matchers;
   for (const auto& obj : site.objects) {
-    double t = 0.0;
-    if (obj.reject_below.kind == cbostm::RejectRule::Kind::fixed) t = obj.reject_below.threshold;
-    if (obj.reject_below.kind == cbostm::RejectRule::Kind::automatic) {
-      const auto a = cbostm::auto_reject_threshold(obj, by_object[obj.id]);
-      if (!a) fmt::print(stderr, "cboscan: warning: {}: reject_below auto needs two templates of one label; no rejection\n", obj.id);
-      t = a.value_or(0.0);
-    }
-    thresholds[obj.id] = t;
+    const auto& m = matchers.emplace(obj.id, cbostm::ObjectMatcher(obj, by_object[obj.id])).first->second;
+    if (m.auto_threshold_unavailable())
+      fmt::print(stderr, "cboscan: warning: {}: reject_below auto needs two templates of one label; no rejection\n", obj.id);
   }
   for (const auto& item : test)
     if (by_object[item.object_id].empty())
@@ -114,9 +109,7 @@ void run(const EvalOptions& o) {
   parallel_for(test.size(), jobs, [&](std::size_t i) {
     const cbostm::ObjectSpec& obj = site.object(test[i].object_id);
     const cbostm::Frame frame = cbostm::read_frame(test[i].file);
-    const auto occ = cbostm::count_area_occupancy(frame.points, frame.W_T_S, obj.area, obj.grid);
-    const auto c = cbostm::classify_signature(cbostm::signature_from_counts(occ.counts, obj.min_points),
-                                              occ.points_in_area, obj, by_object[obj.id], thresholds[obj.id]);
+    const auto c = matchers.at(obj.id).classify(frame, frame.W_T_S);
     predictions[i] = {relative_to(test[i].file, dataset), obj.id, obj.model, test[i].label, c.label, c.score};
     const std::lock_guard lock(bar_mutex);
     bar.tick(predictions[i].file);
