@@ -2,8 +2,9 @@
 // yaw (upright, leaning, lying), doors at random angles 0-90 deg, default Astra sensor model.
 //
 //   pose_eval [--frames N] [--seed S] [--localisation sensor|believed] [--door hinge|free] [--chair yaw|full]
-//             [--only box|chair|door] [--verbose]
+//             [--only box|chair|door] [--no-viewpoint] [--keep-floor] [--verbose]
 //
+// --no-viewpoint: the box too without the back-face test (chair and door never use it).
 // `sensor` crops with the true sensor pose, so the errors are the estimator's own; `believed` uses the
 // pose the robot believes (default localisation noise of the simulator), as cboscan classify would.
 #include "scene_sampling.hpp"
@@ -69,6 +70,8 @@ int main(int argc, char** argv) {
   std::string only;
   bool verbose = false;
   bool chair_full = false;
+  bool use_viewpoint = true;
+  bool drop_floor = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -78,10 +81,12 @@ int main(int argc, char** argv) {
     else if (a == "--door" && has_value) door_free = std::strcmp(argv[++i], "free") == 0;
     else if (a == "--only" && has_value) only = argv[++i];
     else if (a == "--verbose") verbose = true;
+    else if (a == "--no-viewpoint") use_viewpoint = false;
+    else if (a == "--keep-floor") drop_floor = false;
     else if (a == "--chair" && has_value) chair_full = std::strcmp(argv[++i], "full") == 0;
     else {
       std::fprintf(stderr, "usage: pose_eval [--frames N] [--seed S] [--localisation sensor|believed] "
-                           "[--door hinge|free] [--chair yaw|full] [--only box|chair|door] [--verbose]\n");
+                           "[--door hinge|free] [--chair yaw|full] [--only box|chair|door] [--no-viewpoint] [--keep-floor] [--verbose]\n");
       return 2;
     }
   }
@@ -90,6 +95,8 @@ int main(int argc, char** argv) {
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::map<std::string, Stats> stats;
 
+  // The back-face test suits solid objects (the box); the chair's legs and 2.5 cm backrest are thinner
+  // than the depth noise puts points behind their front faces, so the chair and door go without it.
   auto run = [&](const synth::ObjectSetup& object, const PoseEstimator& estimator, const std::string& key,
                  const synth::ObjectState& state, std::uint64_t frame_seed, const std::vector<Eigen::Isometry3d>& sym,
                  const std::optional<Hinge>& hinge, const Eigen::Isometry3d& W_T_O_closed) {
@@ -103,7 +110,10 @@ int main(int argc, char** argv) {
     const Eigen::Isometry3d W_T_S = believed ? f.frame.W_T_S : f.truth.sensor_pose;
     const std::vector<Eigen::Vector3f> crop = crop_to_area(f.frame.points, W_T_S, object.area);
     const auto t0 = std::chrono::steady_clock::now();
-    const PoseResult r = estimator.estimate(crop, W_T_S.translation());
+    const PoseResult r =
+        estimator.estimate(crop, use_viewpoint && object.model == synth::Model::box
+                                     ? std::optional<Eigen::Vector3d>(W_T_S.translation())
+                                     : std::nullopt);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     Stats& s = stats[key];
     ++s.frames;
@@ -141,6 +151,7 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "box") {
     const synth::ObjectSetup& box = world.object("box_401");
     PoseOptions options;
+    options.drop_support_plane = drop_floor;
     const PoseEstimator estimator(box_reference({0.40, 0.30, 0.25}, 0.005, box.W_T_F), options);
     for (int i = 0; i < frames; ++i) {
       const synth::ObjectState st = synth::sample_state(box, "present", synth::Split::test, rng);
@@ -152,6 +163,7 @@ int main(int argc, char** argv) {
     PoseReference ref = test::chair_reference();
     ref.W_T_O = chair.W_T_F;
     PoseOptions options;
+    options.drop_support_plane = drop_floor;
     // Upright chairs: a yaw search about the world z axis (ICP still finds a lean); `full` for any pose.
     options.search = chair_full ? RotationSearch::full : RotationSearch::yaw;
     const PoseEstimator estimator(ref, options);
@@ -171,6 +183,7 @@ int main(int argc, char** argv) {
       ref.W_T_O = *closed.W_T_O;
       const Hinge hinge{ref.W_T_O.translation(), door.W_T_F.linear() * Eigen::Vector3d(0, 0, door.hinge_left ? 1 : -1)};
       PoseOptions options;
+      options.drop_support_plane = drop_floor;
       options.min_fitness = 0.25;  // the crop holds the door frame and architrave too, which the leaf does not explain
       if (door_free) options.search = RotationSearch::yaw;
       else options.hinge = HingeConstraint{hinge};

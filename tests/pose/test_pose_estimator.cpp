@@ -57,7 +57,7 @@ TEST(PoseEstimator, RecoversKnownRotationsOfAnAsymmetricShape) {
   for (const Eigen::Vector3d rpy : {Eigen::Vector3d(0, 0, 37), Eigen::Vector3d(20, -15, 120),
                                     Eigen::Vector3d(90, 10, -70), Eigen::Vector3d(-160, 40, 5)}) {
     const Eigen::Isometry3d truth = pose_from_xyz_rpy_deg({0.3, -0.2, 0.5}, rpy);
-    const PoseResult r = estimator.estimate(visible_model(ref, truth, eye));
+    const PoseResult r = estimator.estimate(visible_model(ref, truth, eye), eye);
     ASSERT_TRUE(r.ok()) << r.reason;
     const PoseError e = pose_error(r.pose->W_T_O, truth);
     EXPECT_LT(e.rotation_deg, 1.0) << "rpy " << rpy.transpose();
@@ -73,7 +73,7 @@ TEST(PoseEstimator, RendersOfATiltedBoxAreRecoveredWithinTheIssueTolerance) {
   for (const Eigen::Vector3d rpy : {Eigen::Vector3d(0, 0, 25), Eigen::Vector3d(25, 0, -60),
                                     Eigen::Vector3d(90, 0, 10), Eigen::Vector3d(15, 30, 140)}) {
     const Eigen::Isometry3d truth = pose_from_xyz_rpy_deg({0.0, 0.0, 0.3}, rpy);
-    const PoseResult r = estimator.estimate(rendered_box(truth, eye, 10 + k++));
+    const PoseResult r = estimator.estimate(rendered_box(truth, eye, 10 + k++), eye);
     ASSERT_TRUE(r.ok()) << r.reason;
     const PoseError e = pose_error(r.pose->W_T_O, truth, estimator.reference().symmetries);
     EXPECT_LT(e.rotation_deg, 5.0) << "rpy " << rpy.transpose();
@@ -106,7 +106,7 @@ TEST(PoseEstimator, NearlyEmptyCropGivesNoPoseWithAReason) {
   EXPECT_FALSE(none.ok());
   EXPECT_NE(none.reason.find("too few points"), std::string::npos) << none.reason;
   std::vector<Eigen::Vector3f> few;
-  for (int i = 0; i < 12; ++i) few.emplace_back(0.01f * i, 0.0f, 0.2f);
+  for (int i = 0; i < 12; ++i) few.emplace_back(0.02f * i + 0.005f, 0.0f, 0.205f);
   few.emplace_back(std::nanf(""), 0.0f, 0.0f);
   const PoseResult r = estimator.estimate(few);
   EXPECT_FALSE(r.ok());
@@ -154,6 +154,7 @@ TEST(HingeAngle, DoorLeafAngleFromRenderedFrames) {
   const Hinge hinge{ref.W_T_O.translation(), Eigen::Vector3d::UnitZ()};
   PoseOptions options;
   options.hinge = HingeConstraint{hinge};
+  options.min_fitness = 0.25;  // the crop holds the door frame too
   const PoseEstimator estimator(ref, options);
   int k = 0;
   for (double truth : {0.0, 7.0, 31.0, 58.0, 88.0}) {
