@@ -43,8 +43,14 @@ struct PoseOptions {
   double max_correspondence = 0.10;  // [m] first refinement step; halves down to `inlier_distance`
   double inlier_distance = 0.03;     // [m] a point within it of the reference counts as explained
   double min_fitness = 0.5;          // below it: "no pose"
-  // Drop the floor the object stands on from the crop first (world z up); see src/pose/support_plane.hpp.
-  bool drop_support_plane = true;
+  // The floor under the object (world z up) is looked for in the bottom of the crop (see
+  // src/pose/support_plane.hpp). Of the refined poses, those whose lowest point is more than 3 cm off
+  // it rank after those resting on it: the area's floor clearance hides the object's bottom edge,
+  // which otherwise leaves a box's 0.30 and 0.25 m edges interchangeable.
+  bool rests_on_support = true;
+  // Also drop the floor's points (and 2.5 cm above it) before fitting. Off: measured worse for the box
+  // (27 of 99 frames over 5 deg against 4 of 50), as it cuts the bottom of the object too.
+  bool drop_support_plane = false;
   std::optional<HingeConstraint> hinge;
 };
 
@@ -52,7 +58,7 @@ struct PoseResult {
   std::optional<PoseEstimate> pose;  // nullopt = no pose; `reason` says why
   std::string reason;                // empty when there is a pose
   std::size_t points = 0;            // after thinning (and dropping the floor)
-  std::size_t support_points = 0;    // dropped as the floor under the object
+  std::size_t support_points = 0;    // dropped as the floor under the object (drop_support_plane)
   double converged_step = 0.0;       // [m] last ICP update of the chosen hypothesis
   // The equally good poses of a symmetric reference, the reported one first (size 1 if none).
   std::vector<Eigen::Isometry3d> equivalent;
@@ -70,7 +76,9 @@ class PoseEstimator {
 
   // `world_points`: the object's cropped points (crop_to_area), world frame; NaN points are skipped.
   // `viewpoint`: where the sensor was (W_T_S.translation()); with a reference of outward normals it
-  // rules out poses that show the camera the back of a surface. Pass it whenever it is known.
+  // rules out poses that show the camera the back of a surface (a box matched to its far face).
+  // Pass it for solid objects; leave it out for ones built of parts thinner than ~3x the depth noise
+  // (chair legs, a 2.5 cm backrest at 3 m), where noise puts points nearer the part's back side.
   // With options.hinge, angle_deg of the estimate is set (0 = the reference's pose).
   [[nodiscard]] PoseResult estimate(const std::vector<Eigen::Vector3f>& world_points,
                                     const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt) const;

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <numbers>
 
 namespace cbostm {
@@ -22,6 +23,7 @@ using pose_detail::PreparedReference;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kLookupCell = 0.01;       // [m] nearest-surface grid
 constexpr double kNormalRadius = 0.03;     // [m] for references without normals
+constexpr double kSupportTolerance = 0.03;  // [m] a pose "rests on the floor" within this
 constexpr double kConvergedMetres = 5e-3;  // still moving more than this after all iterations: not converged
 constexpr double kConvergedRadians = 1.0 * kDeg;
 
@@ -170,7 +172,9 @@ struct PoseEstimator::Impl {
     PoseResult result;
     const pose_detail::Viewpoint vp = viewpoint ? &*viewpoint : nullptr;
     std::vector<Eigen::Vector3d> pts = pose_detail::voxel_thin(world_points, options.voxel);
-    if (options.drop_support_plane) result.support_points = pose_detail::drop_support_plane(pts, diameter);
+    std::optional<double> support_z;
+    if (options.drop_support_plane || options.rests_on_support)
+      support_z = pose_detail::find_support_plane(pts, diameter, options.drop_support_plane, result.support_points);
     if (pts.size() > options.max_points) pts = strided(pts, options.max_points);
     result.points = pts.size();
     if (pts.size() < options.min_points) {
@@ -204,9 +208,17 @@ struct PoseEstimator::Impl {
         kept.push_back(c);
     }
     for (Candidate& c : kept) refine(pts, c, vp);
-    const Candidate best = *std::min_element(kept.begin(), kept.end(), [](const Candidate& a, const Candidate& b) {
-      return a.fit.score < b.fit.score;
-    });
+    std::vector<double> rank(kept.size());
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+      rank[i] = kept[i].fit.score;
+      if (support_z && options.rests_on_support && !options.hinge) {
+        const Eigen::Isometry3d W_T_O = kept[i].O_T_W.inverse();
+        double lowest = std::numeric_limits<double>::infinity();
+        for (const auto& p : prepared.points) lowest = std::min(lowest, (W_T_O * p).z());
+        if (std::abs(lowest - *support_z) > kSupportTolerance) rank[i] += 1.0;  // scores are in [0, 1]
+      }
+    }
+    const Candidate best = kept[static_cast<std::size_t>(std::min_element(rank.begin(), rank.end()) - rank.begin())];
     result.converged_step = best.last.translation;
 
     if (best.last.translation > kConvergedMetres || best.last.rotation > kConvergedRadians) {

@@ -5,8 +5,10 @@
 
 namespace cbostm::pose_detail {
 
-std::size_t drop_support_plane(std::vector<Eigen::Vector3d>& points, double object_diameter) {
-  if (points.size() < 20) return 0;
+std::optional<double> find_support_plane(std::vector<Eigen::Vector3d>& points, double object_diameter, bool drop,
+                                         std::size_t& dropped) {
+  dropped = 0;
+  if (points.size() < 20) return std::nullopt;
   double z0 = points.front().z();
   for (const auto& p : points) z0 = std::min(z0, p.z());
   constexpr double kBin = 0.01, kLowest = 0.10, kAbove = 0.025;
@@ -25,12 +27,14 @@ std::size_t drop_support_plane(std::vector<Eigen::Vector3d>& points, double obje
       mx = mx.cwiseMax(p.head<2>());
       ++in_band;
     }
-  if (in_band * 20 < points.size() || (mx - mn).norm() <= object_diameter) return 0;
-  const double cut = z0 + (peak + 1) * kBin + kAbove;
-  const auto end = std::remove_if(points.begin(), points.end(), [&](const Eigen::Vector3d& p) { return p.z() < cut; });
-  const auto dropped = static_cast<std::size_t>(points.end() - end);
-  points.erase(end, points.end());
-  return dropped;
+  if (in_band * 20 < points.size() || (mx - mn).norm() <= object_diameter) return std::nullopt;
+  if (drop) {
+    const double cut = z0 + (peak + 1) * kBin + kAbove;
+    const auto end = std::remove_if(points.begin(), points.end(), [&](const Eigen::Vector3d& p) { return p.z() < cut; });
+    dropped = static_cast<std::size_t>(points.end() - end);
+    points.erase(end, points.end());
+  }
+  return z0 + (peak + 0.5) * kBin;
 }
 
 }  // namespace cbostm::pose_detail

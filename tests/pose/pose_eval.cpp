@@ -2,7 +2,7 @@
 // yaw (upright, leaning, lying), doors at random angles 0-90 deg, default Astra sensor model.
 //
 //   pose_eval [--frames N] [--seed S] [--localisation sensor|believed] [--door hinge|free] [--chair yaw|full]
-//             [--only box|chair|door] [--no-viewpoint] [--keep-floor] [--verbose]
+//             [--only box|chair|door] [--no-viewpoint] [--drop-floor] [--no-rest] [--verbose]
 //
 // --no-viewpoint: the box too without the back-face test (chair and door never use it).
 // `sensor` crops with the true sensor pose, so the errors are the estimator's own; `believed` uses the
@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
   bool verbose = false;
   bool chair_full = false;
   bool use_viewpoint = true;
-  bool drop_floor = true;
+  bool drop_floor = false;
+  bool rests = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -82,11 +83,12 @@ int main(int argc, char** argv) {
     else if (a == "--only" && has_value) only = argv[++i];
     else if (a == "--verbose") verbose = true;
     else if (a == "--no-viewpoint") use_viewpoint = false;
-    else if (a == "--keep-floor") drop_floor = false;
+    else if (a == "--drop-floor") drop_floor = true;
+    else if (a == "--no-rest") rests = false;
     else if (a == "--chair" && has_value) chair_full = std::strcmp(argv[++i], "full") == 0;
     else {
       std::fprintf(stderr, "usage: pose_eval [--frames N] [--seed S] [--localisation sensor|believed] "
-                           "[--door hinge|free] [--chair yaw|full] [--only box|chair|door] [--no-viewpoint] [--keep-floor] [--verbose]\n");
+                           "[--door hinge|free] [--chair yaw|full] [--only box|chair|door] [--no-viewpoint] [--drop-floor] [--no-rest] [--verbose]\n");
       return 2;
     }
   }
@@ -152,6 +154,7 @@ int main(int argc, char** argv) {
     const synth::ObjectSetup& box = world.object("box_401");
     PoseOptions options;
     options.drop_support_plane = drop_floor;
+    options.rests_on_support = rests;
     const PoseEstimator estimator(box_reference({0.40, 0.30, 0.25}, 0.005, box.W_T_F), options);
     for (int i = 0; i < frames; ++i) {
       const synth::ObjectState st = synth::sample_state(box, "present", synth::Split::test, rng);
@@ -164,6 +167,7 @@ int main(int argc, char** argv) {
     ref.W_T_O = chair.W_T_F;
     PoseOptions options;
     options.drop_support_plane = drop_floor;
+    options.rests_on_support = rests;
     // Upright chairs: a yaw search about the world z axis (ICP still finds a lean); `full` for any pose.
     options.search = chair_full ? RotationSearch::full : RotationSearch::yaw;
     const PoseEstimator estimator(ref, options);
@@ -184,6 +188,7 @@ int main(int argc, char** argv) {
       const Hinge hinge{ref.W_T_O.translation(), door.W_T_F.linear() * Eigen::Vector3d(0, 0, door.hinge_left ? 1 : -1)};
       PoseOptions options;
       options.drop_support_plane = drop_floor;
+    options.rests_on_support = rests;
       options.min_fitness = 0.25;  // the crop holds the door frame and architrave too, which the leaf does not explain
       if (door_free) options.search = RotationSearch::yaw;
       else options.hinge = HingeConstraint{hinge};
