@@ -5,6 +5,7 @@
 //   cbostm_signature   register + crop + voxelise + signature in one pass (count_area_occupancy)
 //   cbostm_classify    the whole classify of one object (SiteClassifier::classify, only = door)
 //   cbostm_classify_6  classify of all six objects of the site from one frame
+//   lazy_rows          an alternative inner loop for the same signature (see below)
 //   pcl_*              transformPointCloud / CropBox / VoxelGrid, then the same bits and matching
 //
 // Every PCL variant checks that its occupied bits equal ours and stops with an error otherwise.
@@ -193,6 +194,46 @@ bool check_same_bits(benchmark::State& state, const cbostm::Signature& ours, con
   return true;
 }
 
+// An alternative inner loop, to show where the library's pass could go (src/occupancy.cpp is the
+// one that counts): each row of the cell mapping is computed only when the rows before it kept the
+// point, so most of the frame, outside the box on the first axis, costs one dot product.
+std::size_t lazy_rows_counts(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& W_T_S,
+                             const cbostm::ObjectSpec& o, std::vector<std::uint32_t>& counts) {
+  const Eigen::Isometry3d C_T_S = W_T_C(o.area).inverse() * W_T_S;
+  const Eigen::Vector3d cells(o.grid.nx, o.grid.ny, o.grid.nz);
+  const Eigen::Vector3d scale = cells.cwiseQuotient(o.area.size);
+  const Eigen::Matrix3f R = (scale.asDiagonal() * C_T_S.linear()).cast<float>();
+  const Eigen::Vector3f t = (scale.asDiagonal() * C_T_S.translation()).cast<float>();
+  const Eigen::Vector3f n = cells.cast<float>();
+  counts.assign(o.grid.cells(), 0);
+  std::size_t in = 0;
+  for (const Eigen::Vector3f& p : points) {
+    const float x = R.row(0).dot(p) + t.x();
+    if (!(x >= 0.0F && x < n.x())) continue;  // NaN fails here too
+    const float y = R.row(1).dot(p) + t.y();
+    if (!(y >= 0.0F && y < n.y())) continue;
+    const float z = R.row(2).dot(p) + t.z();
+    if (!(z >= 0.0F && z < n.z())) continue;
+    ++counts[o.grid.index(static_cast<int>(x), static_cast<int>(y), static_cast<int>(z))];
+    ++in;
+  }
+  return in;
+}
+
+void BM_lazy_rows_signature(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const auto& o = f.object();
+  std::vector<std::uint32_t> counts;
+  (void)lazy_rows_counts(f.frame.points, f.frame.W_T_S, o, counts);
+  if (!check_same_bits(state, our_bits(f), cbostm::signature_from_counts(counts, o.min_points))) return;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(lazy_rows_counts(f.frame.points, f.frame.W_T_S, o, counts));
+    auto s = cbostm::signature_from_counts(counts, o.min_points);
+    benchmark::DoNotOptimize(s);
+  }
+  frame_counters(state, f);
+}
+
 void BM_read_once(benchmark::State& state) {
   const Fixture& f = fixture();
   for (auto _ : state) {
@@ -279,6 +320,7 @@ void BM_pcl_classify(benchmark::State& state) {
 
 BENCHMARK(BM_read_once)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_signature)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_lazy_rows_signature)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_classify)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_classify_6)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_pcl_transform_crop_voxel)->Unit(benchmark::kMicrosecond);
