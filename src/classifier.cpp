@@ -18,6 +18,29 @@ double median_of(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The angular extent of an organised frame, read off its valid points (every 7th, enough for the
+// bounds), so that an area hidden behind an obstruction still counts as in view.
+struct ViewCone {
+  bool known = false;
+  float tan_x = 0.0F, tan_y = 0.0F;
+  static constexpr double kMaxRange = 10.0;  // [m] beyond every depth camera of this class
+
+  explicit ViewCone(const Frame& f) {
+    if (!f.organised()) return;
+    for (std::size_t i = 0; i < f.points.size(); i += 7) {
+      const Eigen::Vector3f& p = f.points[i];
+      if (!(p.z() > 0.0F) || !p.allFinite()) continue;
+      tan_x = std::max(tan_x, std::abs(p.x() / p.z()));
+      tan_y = std::max(tan_y, std::abs(p.y() / p.z()));
+      known = true;
+    }
+  }
+  [[nodiscard]] bool sees(const Eigen::Vector3d& p_S) const {
+    return known && p_S.z() > 0.0 && p_S.z() <= kMaxRange && std::abs(p_S.x()) <= tan_x * p_S.z() &&
+           std::abs(p_S.y()) <= tan_y * p_S.z();
+  }
+};
+
 }  // namespace
 
 VoxelWeights learn_voxel_weights(const ObjectSpec& object, const std::vector<const Template*>& templates) {
@@ -188,11 +211,16 @@ std::vector<Classification> SiteClassifier::classify(const Frame& frame, const E
     out.push_back(classify_object(frame, W_T_S, site_.object(*only)));
     return out;
   }
+  const ViewCone cone(frame);
+  const Eigen::Isometry3d S_T_W = W_T_S.inverse();
   for (const auto& o : site_.objects) {
     const ObjectMatcher& m = matchers_.at(o.id);
     if (m.templates().empty()) continue;  // nothing recorded for it yet: nothing to say
     const AreaOccupancy occ = count_area_occupancy(frame.points, W_T_S, o.area, o.grid);
-    if (occ.points_in_area < std::max<std::size_t>(o.min_area_points, 1)) continue;  // not in view
+    // In view: enough points in the area, or the area's centre inside the frame's view cone (an
+    // obstruction close to the camera leaves the area empty, and that is worth reporting).
+    const bool enough_points = occ.points_in_area >= std::max<std::size_t>(o.min_area_points, 1);
+    if (!enough_points && !cone.sees(S_T_W * o.area.center)) continue;
     out.push_back(m.classify(signature_from_counts(occ.counts, o.min_points), occ.points_in_area));
   }
   return out;

@@ -82,6 +82,9 @@ class ObjectMatcher {
 };
 
 // The whole per-frame job for a site: each object whose area the frame covers (or just `only`).
+// Covered: the area holds at least min_area_points points, or (organised frames) its centre lies
+// inside the frame's view cone, so an area hidden by something close to the camera is still
+// classified (and rejected as none of the known shapes).
 class SiteClassifier {
  public:
   SiteClassifier(const Site& site, TemplateStore& store);

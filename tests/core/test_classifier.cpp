@@ -130,3 +130,50 @@ TEST_F(Classifier, SiteClassifierSkipsObjectsOutOfViewAndRereadsTheStore) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Classifier, AnAreaHiddenCloseToTheCameraIsStillReportedAndRejected) {
+  cbostm::TemplateStore store(dir_ / "templates");
+  for (const auto& t : templates_) (void)store.add(t);
+  cbostm::SiteClassifier sc(site_, store);
+  auto boxes = scene("present");
+  boxes.push_back({{1.5, -1.0, 0.0}, {1.7, 1.5, 2.0}});  // someone standing right in front of the robot
+  const auto f = cbostm::test::render_boxes(boxes, cbostm::test::look_at({0.8, 0.1, 1.0}, {3.0, 0.1, 0.8}), {}, 21);
+  const auto occ = cbostm::count_area_occupancy(f.points, f.W_T_S, site_.objects[0].area, site_.objects[0].grid);
+  EXPECT_LT(occ.points_in_area, 20U);
+  const auto results = sc.classify(f, f.W_T_S);
+  ASSERT_EQ(results.size(), 1U);
+  EXPECT_EQ(results[0].label, "obstructed");
+  EXPECT_TRUE(results[0].rejected);
+}
+
+TEST_F(Classifier, DiscriminativeWeightsFavourTheCellsThatTellLabelsApart) {
+  const auto w = cbostm::learn_voxel_weights(site_.objects[0], pointers_);
+  ASSERT_EQ(w.size(), 350U);
+  // Cells equal in every template (wall, air) keep the floor; the extinguisher's cells weigh most.
+  std::size_t floor_cells = 0, heavy = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    floor_cells += w[i] < 0.021F;
+    heavy += w[i] > 0.2F;
+    bool all_same = true;
+    for (const auto* t : pointers_) all_same = all_same && t->bits.test(i) == pointers_[0]->bits.test(i);
+    if (all_same) {
+      EXPECT_NEAR(w[i], 0.02F, 1e-6F) << i;
+    }
+  }
+  EXPECT_GT(floor_cells, 200U);
+  EXPECT_GT(heavy, 3U);
+  cbostm::ObjectSpec o = site_.objects[0];
+  o.scoring = cbostm::Scoring::discriminative;
+  const cbostm::ObjectMatcher m(o, pointers_);
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    for (const std::string label : {"present", "missing"}) {
+      const auto f = frame_of(label, 7000 + seed + (label == "missing" ? 50 : 0));
+      EXPECT_EQ(m.classify(f, f.W_T_S).label, label) << seed;
+    }
+  }
+  EXPECT_EQ(m.classify(frame_of("obstructed", 7100), frame_of("obstructed", 7100).W_T_S).label, "obstructed");
+}
+
+}  // namespace
