@@ -267,7 +267,9 @@ ObjectState sample_state(const ObjectSetup& object, const std::string& label, Sp
     }
     case Model::window: {
       if (label == "open") {
-        const double lo = split == Split::train ? 15.0 : 8.0;
+        // Sashes are opened wide (templates recorded with them fully open); in use, anywhere from
+        // a quarter open.
+        const double lo = split == Split::train ? 60.0 : 25.0;
         const int pick = static_cast<int>(uniform(rng) * 3.0);
         const int which = variant >= 0 ? variant % 3 : pick;  // left, right or both
         if (which != 1) s.left = {true, between(lo, 90.0)};
