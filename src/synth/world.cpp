@@ -64,8 +64,9 @@ ObjectSetup door_object(const std::string& id, const Eigen::Isometry3d& W_T_F, b
   o.W_T_F = W_T_F;
   o.hinge_left = hinge_left;
   const double side = hinge_left ? 1.0 : -1.0;
-  // Holds the frame, the architrave and the leaf swept from 0 to 90 deg into the room, plus ~10 cm.
-  o.area = area_in(W_T_F, {side * 0.03, 0.40, 1.125}, {1.3, 1.3, 2.15});
+  // Holds the frame, the architrave and the leaf swept from 0 to 90 deg into the room. The wall
+  // face (y = 0) and the closed leaf lie mid-cell, not on a cell boundary where noise flips bits.
+  o.area = area_in(W_T_F, {side * 0.03, 0.325, 1.125}, {1.3, 1.35, 2.15});
   o.grid = {7, 5, 10};
   o.labels = kDoorLabels;
   // From the side away from the hinge, so that a leaf opened 90 deg still shows its face.
@@ -182,7 +183,8 @@ World standard_world(const std::vector<std::string>& models, int robots, std::ui
     o.id = "window_201";
     o.model = Model::window;
     o.W_T_F = north_wall(7.5);
-    o.area = area_in(o.W_T_F, {0.0, -0.25, 1.5}, {1.4, 0.8, 1.3});  // frame, sill and sashes open to 90 deg
+    // Frame, sill and sashes open to 90 deg; the wall face lies mid-cell.
+    o.area = area_in(o.W_T_F, {0.0, -0.32, 1.5}, {1.4, 0.8, 1.3});
     o.grid = {7, 5, 10};
     o.labels = {"open", "closed"};
     o.stop = stop_facing(o.W_T_F, 0.0, -2.6, 0.0, 0.0);
