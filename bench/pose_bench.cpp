@@ -1,5 +1,5 @@
 // One pose estimate of a box crop from a simulated 640x480 Astra frame (box 0.40 x 0.30 x 0.25 m at
-// ~2.6 m, tilted), ours against PCL's ICP and GICP. The refinements start from the same pose, 6 deg
+// ~2.6 m, tilted), ours against PCL's ICP. The refinements start from the same pose, 6 deg
 // and 3 cm off the truth; each run checks its own result (counters rot_err_deg, pos_err_cm).
 //
 //   pose_bench --benchmark_filter=. --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -12,7 +12,6 @@
 #include <benchmark/benchmark.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/registration/gicp.h>
 #include <pcl/registration/icp.h>
 
 #include <cmath>
@@ -168,11 +167,8 @@ void BM_PCL_ICP_RefineOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_PCL_ICP_RefineOnly)->Unit(benchmark::kMillisecond);
 
-void BM_PCL_GICP_RefineOnly(benchmark::State& state) {
-  pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
-  run_pcl(state, gicp);
-}
-BENCHMARK(BM_PCL_GICP_RefineOnly)->Unit(benchmark::kMillisecond);
+// pcl::GeneralizedIterativeClosestPoint is left out: on this input Debian's PCL 1.13 stops in an
+// assertion of KdTreeFLANN::nearestKSearch ("Invalid (NaN, Inf) point coordinates"), see docs/pose.md.
 
 }  // namespace
 

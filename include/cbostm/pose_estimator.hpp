@@ -48,6 +48,7 @@ struct PoseOptions {
   // it rank after those resting on it: the area's floor clearance hides the object's bottom edge,
   // which otherwise leaves a box's 0.30 and 0.25 m edges interchangeable.
   bool rests_on_support = true;
+  // The fitness then counts only the points 3 cm or more above the floor.
   // Also drop the floor's points (and 2.5 cm above it) before fitting. Off: measured worse for the box
   // (27 of 99 frames over 5 deg against 4 of 50), as it cuts the bottom of the object too.
   bool drop_support_plane = false;

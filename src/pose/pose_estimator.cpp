@@ -23,7 +23,8 @@ using pose_detail::PreparedReference;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kLookupCell = 0.01;       // [m] nearest-surface grid
 constexpr double kNormalRadius = 0.03;     // [m] for references without normals
-constexpr double kSupportTolerance = 0.03;  // [m] a pose "rests on the floor" within this
+constexpr double kSupportTolerance = 0.03;
+constexpr double kFloorBand = 0.03;  // [m] above the support band's middle, still floor (noise)  // [m] a pose "rests on the floor" within this
 constexpr double kConvergedMetres = 5e-3;  // still moving more than this after all iterations: not converged
 constexpr double kConvergedRadians = 1.0 * kDeg;
 
@@ -226,9 +227,18 @@ struct PoseEstimator::Impl {
                                   best.last.translation * 1e3, best.last.rotation / kDeg, options.iterations);
       return result;
     }
-    if (best.fit.fitness < options.min_fitness) {
+    // The floor kept in the crop is no part of the object: the fitness counts the points above it.
+    pose_detail::Fit fit = best.fit;
+    if (support_z && !options.drop_support_plane) {
+      std::vector<Eigen::Vector3d> above;
+      for (const auto& p : pts)
+        if (p.z() >= *support_z + kFloorBand) above.push_back(p);
+      if (above.size() >= options.min_points)
+        fit = pose_detail::evaluate_fit(prepared, above, best.O_T_W, options.inlier_distance, vp);
+    }
+    if (fit.fitness < options.min_fitness) {
       result.reason = fmt::format("fitness too low: {:.2f} of {} points within {:.3f} m of the reference, need {:.2f}",
-                                  best.fit.fitness, pts.size(), options.inlier_distance, options.min_fitness);
+                                  fit.fitness, pts.size(), options.inlier_distance, options.min_fitness);
       return result;
     }
 
@@ -243,8 +253,8 @@ struct PoseEstimator::Impl {
     });
     PoseEstimate pose;
     pose.W_T_O = equivalent.front();
-    pose.fitness = best.fit.fitness;
-    pose.rmse = best.fit.rmse;
+    pose.fitness = fit.fitness;
+    pose.rmse = fit.rmse;
     if (options.hinge) pose.angle_deg = best.theta / kDeg;
     result.pose = pose;
     result.equivalent = std::move(equivalent);

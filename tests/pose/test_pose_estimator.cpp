@@ -54,7 +54,7 @@ TEST(PoseEstimator, RecoversKnownRotationsOfAnAsymmetricShape) {
   const PoseReference ref = test::sample_scene(scene, 0.005);
   const PoseEstimator estimator(ref);
   const Eigen::Vector3d eye(-2.5, -1.0, 1.5);
-  for (const Eigen::Vector3d rpy : {Eigen::Vector3d(0, 0, 37), Eigen::Vector3d(20, -15, 120),
+  for (const Eigen::Vector3d& rpy : {Eigen::Vector3d(0, 0, 37), Eigen::Vector3d(20, -15, 120),
                                     Eigen::Vector3d(90, 10, -70), Eigen::Vector3d(-160, 40, 5)}) {
     const Eigen::Isometry3d truth = pose_from_xyz_rpy_deg({0.3, -0.2, 0.5}, rpy);
     const PoseResult r = estimator.estimate(visible_model(ref, truth, eye), eye);
@@ -70,7 +70,7 @@ TEST(PoseEstimator, RendersOfATiltedBoxAreRecoveredWithinTheIssueTolerance) {
   const PoseEstimator estimator(box_reference(kBox));
   const Eigen::Vector3d eye(-2.2, -0.8, 1.1);
   int k = 0;
-  for (const Eigen::Vector3d rpy : {Eigen::Vector3d(0, 0, 25), Eigen::Vector3d(25, 0, -60),
+  for (const Eigen::Vector3d& rpy : {Eigen::Vector3d(0, 0, 25), Eigen::Vector3d(25, 0, -60),
                                     Eigen::Vector3d(90, 0, 10), Eigen::Vector3d(15, 30, 140)}) {
     const Eigen::Isometry3d truth = pose_from_xyz_rpy_deg({0.0, 0.0, 0.3}, rpy);
     const PoseResult r = estimator.estimate(rendered_box(truth, eye, 10 + k++), eye);
