@@ -9,6 +9,7 @@ target_sources(cbostm PRIVATE
   classifier.cpp
   dataset.cpp
   json.cpp
+  object_pose.cpp
   occupancy.cpp
   pose.cpp
   recorder.cpp

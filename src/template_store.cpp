@@ -192,15 +192,19 @@ std::vector<const Template*> TemplateStore::for_object(const std::string& object
 }
 
 std::filesystem::path TemplateStore::add(const Template& t) const {
+  const std::filesystem::path path = path_for(t);
+  write_template_file(path, t);
+  return path;
+}
+
+std::filesystem::path TemplateStore::path_for(const Template& t) const {
   // A name that sorts by time and cannot collide with another recording of the same second.
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now).count();
   std::string stem = std::filesystem::path(t.source).stem().string();
   std::replace_if(stem.begin(), stem.end(), [](char c) { return !(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'); }, '_');
   if (stem.size() > 40) stem.resize(40);
-  std::filesystem::path path = dir_ / t.object_id / fmt::format("{}__{}__{:x}.yaml", t.label, stem.empty() ? "frame" : stem, ns);
-  write_template_file(path, t);
-  return path;
+  return dir_ / t.object_id / fmt::format("{}__{}__{:x}.yaml", t.label, stem.empty() ? "frame" : stem, ns);
 }
 
 }  // namespace cbostm

@@ -53,6 +53,8 @@ class TemplateStore {
 
   // Stores a new template under dir/<object>/ and returns its file; the store sees it on the next refresh().
   std::filesystem::path add(const Template& t) const;
+  // The file add() would store `t` in (a name that sorts by time and does not collide).
+  [[nodiscard]] std::filesystem::path path_for(const Template& t) const;
 
  private:
   std::filesystem::path dir_;

@@ -121,6 +121,26 @@ TEST_F(Cli, RecordThenClassify) {
   EXPECT_NE(r.out.find("ext_1 (extinguisher): missing"), std::string::npos) << r.out;
 }
 
+TEST_F(Cli, RecordAReferenceThenClassifyReportsThePose) {
+  TempDir store;
+  const std::string ds = dataset_->path().string();
+  for (const std::string label : {"present", "missing"}) {
+    const auto r = run_command(kCboscan + " record " + ds + "/train/ext_1/" + label + " --site " + site() +
+                               " --object ext_1 --label " + label + " --reference --templates " + store.path().string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  std::size_t clouds = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(store.path()))
+    clouds += e.path().string().ends_with(".reference.pcd");
+  EXPECT_EQ(clouds, 8U);
+  const auto r = run_command(kCboscan + " classify " + ds + "/test/ext_1/present/f0.pcd --site " + site() +
+                             " --templates " + store.path().string() + " --object ext_1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The reference's frame is the area's, and the object has not moved: the pose is the area's.
+  EXPECT_NE(r.out.find("\"pose\":{\"xyz\":[2.8"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"fitness\":"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, EvalScoresTheDatasetAndWritesItsReport) {
   TempDir out;
   auto r = run_command(kCboscan + " eval " + dataset_->path().string() + " --out " + out.path().string());

@@ -6,6 +6,8 @@
 #include <cbostm/error.hpp>
 #include <cbostm/io.hpp>
 #include <cbostm/json.hpp>
+#include <cbostm/object_pose.hpp>
+#include <cbostm/pose.hpp>
 
 #include <fmt/core.h>
 
@@ -38,6 +40,16 @@ std::string json_line(const std::string& file, const cbostm::Classification& c) 
   w.key("best_match").value(c.best_match);
   w.key("rejected").value(c.rejected);
   w.key("threshold").value(c.threshold);
+  if (c.pose) {
+    const Eigen::Vector3d xyz = c.pose->W_T_O.translation();
+    const Eigen::Vector3d rpy = cbostm::rpy_deg_from_rotation(c.pose->W_T_O.linear());
+    w.key("pose").begin_object();
+    w.key("xyz").begin_array().value(xyz.x()).value(xyz.y()).value(xyz.z()).end_array();
+    w.key("rpy").begin_array().value(rpy.x()).value(rpy.y()).value(rpy.z()).end_array();
+    w.key("fitness").value(c.pose->fitness);
+    w.end_object();
+    if (c.pose->angle_deg) w.key("angle").value(*c.pose->angle_deg);
+  }
   w.end_object();
   return w.str();
 }
@@ -49,12 +61,16 @@ void run(const ClassifyOptions& o) {
   cbostm::SiteClassifier classifier(site, store);
   if (store.all().empty())
     throw cbostm::Error(fmt::format("{}: no templates; record some with `cboscan record`", store.dir().string()));
+  cbostm::ObjectPoser poser;
   for (const auto& path : expand_frame_paths(o.files)) {
     const cbostm::Frame frame = cbostm::read_frame(path);
-    const auto results = classifier.classify(frame, o.pose.W_T_S(site, frame),
-                                             o.object.empty() ? std::nullopt : std::optional<std::string>(o.object));
+    const Eigen::Isometry3d W_T_S = o.pose.W_T_S(site, frame);
+    auto results = classifier.classify(frame, W_T_S, o.object.empty() ? std::nullopt : std::optional<std::string>(o.object));
     if (results.empty()) fmt::print(stderr, "cboscan: {}: no object with templates in view\n", path.string());
-    for (const auto& c : results) {
+    for (auto& c : results) {
+      const std::string no_pose = poser.attach(c, site.object(c.object_id), store.for_object(c.object_id), frame, W_T_S);
+      if (!no_pose.empty() && no_pose != "no reference recorded" && !o.json)
+        fmt::print(stderr, "cboscan: {}: {}: no pose: {}\n", path.string(), c.object_id, no_pose);
       if (o.json) {
         fmt::print("{}\n", json_line(path.string(), c));
         continue;
@@ -63,6 +79,13 @@ void run(const ClassifyOptions& o) {
       if (!c.runner_up.empty()) fmt::print("  runner-up {} {:.3f}", c.runner_up, c.runner_up_score);
       fmt::print("  points {}", c.points);
       if (c.rejected) fmt::print("  (best match {} below the reject threshold {:.3f})", c.best_match, c.threshold);
+      if (c.pose) {
+        const Eigen::Vector3d xyz = c.pose->W_T_O.translation();
+        const Eigen::Vector3d rpy = cbostm::rpy_deg_from_rotation(c.pose->W_T_O.linear());
+        fmt::print("  pose xyz {:.3f} {:.3f} {:.3f} m rpy {:.1f} {:.1f} {:.1f} deg fitness {:.2f}", xyz.x(), xyz.y(),
+                   xyz.z(), rpy.x(), rpy.y(), rpy.z(), c.pose->fitness);
+        if (c.pose->angle_deg) fmt::print("  angle {:.1f} deg", *c.pose->angle_deg);
+      }
       fmt::print("\n");
     }
   }

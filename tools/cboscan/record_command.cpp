@@ -4,6 +4,9 @@
 
 #include <cbostm/error.hpp>
 #include <cbostm/io.hpp>
+#include <cbostm/object_pose.hpp>
+#include <cbostm/occupancy.hpp>
+#include <cbostm/pose.hpp>
 #include <cbostm/recorder.hpp>
 
 #include <fmt/core.h>
@@ -19,6 +22,8 @@ struct RecordOptions {
   std::string object;
   std::string label;
   std::string templates;
+  bool reference = false;
+  std::vector<double> reference_pose;
   SensorPoseOptions pose;
 };
 
@@ -28,16 +33,37 @@ void run(const RecordOptions& o) {
   const cbostm::TemplateStore store(templates_dir(o.templates, site));
   // Read and check every frame before writing any template: a bad file leaves the store as it was.
   std::vector<cbostm::Template> recorded;
+  std::vector<std::vector<Eigen::Vector3f>> references;
   const std::string now = utc_now_iso8601();
+  // The reference's object frame O: as given, or the area's own frame (an unmoved object then
+  // reports the area's pose).
+  const Eigen::Isometry3d W_T_O =
+      o.reference_pose.empty()
+          ? object.area.W_T_A()
+          : cbostm::pose_from_xyz_rpy_deg({o.reference_pose[0], o.reference_pose[1], o.reference_pose[2]},
+                                          {o.reference_pose[3], o.reference_pose[4], o.reference_pose[5]});
   for (const auto& path : expand_frame_paths(o.files)) {
     const cbostm::Frame frame = cbostm::read_frame(path);
-    recorded.push_back(cbostm::record_template(frame, o.pose.W_T_S(site, frame), object, o.label, o.pose.robot, now));
+    const Eigen::Isometry3d W_T_S = o.pose.W_T_S(site, frame);
+    recorded.push_back(cbostm::record_template(frame, W_T_S, object, o.label, o.pose.robot, now));
+    if (o.reference) {
+      references.push_back(cbostm::crop_to_area(frame.points, W_T_S, object.area));
+      if (references.back().size() < 10)
+        throw cbostm::Error(fmt::format("{}: --reference: only {} points in the area of {}", path.string(),
+                                        references.back().size(), object.id));
+    }
     if (recorded.back().points < object.min_area_points)
       fmt::print(stderr, "cboscan: warning: {}: only {} points in the area of {} (min_area_points {})\n",
                  path.string(), recorded.back().points, object.id, object.min_area_points);
   }
-  for (const auto& t : recorded) {
-    const auto file = store.add(t);
+  for (std::size_t i = 0; i < recorded.size(); ++i) {
+    cbostm::Template& t = recorded[i];
+    const auto file = store.path_for(t);
+    if (o.reference) {  // the cloud first, so a template never names a missing file
+      t.reference = std::filesystem::path(file).replace_extension(".reference.pcd");
+      cbostm::write_reference_cloud(t.reference, references[i], W_T_O);
+    }
+    cbostm::write_template_file(file, t);
     fmt::print("recorded {} {} from {}: {} of {} cells occupied, {} points -> {}\n", t.object_id, t.label, t.source,
                t.bits.count(), t.bits.size(), t.points, file.string());
   }
@@ -53,6 +79,12 @@ void add_record_command(CLI::App& app) {
   cmd->add_option("--object", opts->object, "Object id in the site file")->required();
   cmd->add_option("--label", opts->label, "What the frames show, one of the object's labels")->required();
   cmd->add_option("--templates", opts->templates, "Template store directory (default: templates/ beside the site file)");
+  cmd->add_flag("--reference", opts->reference,
+                 "Also keep the area's points as a reference cloud for pose estimation (beside the template)");
+  cmd->add_option("--reference-pose", opts->reference_pose,
+                  "World pose of the object frame in the reference, x,y,z,roll,pitch,yaw (m, deg); default: the area's frame")
+      ->delimiter(',')
+      ->expected(6);
   opts->pose.add_to(*cmd);
   cmd->callback([opts] { run(*opts); });
 }

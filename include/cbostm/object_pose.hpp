@@ -1,0 +1,42 @@
+#pragma once
+// Puts a pose beside a classification: for objects with a reference cloud kept with one of their
+// templates (cboscan record --reference), the pose of the object and, for hinged objects, the
+// opening angle. Estimators are built once per reference file and reused.
+#include <cbostm/classifier.hpp>
+#include <cbostm/frame.hpp>
+#include <cbostm/site.hpp>
+#include <cbostm/template_store.hpp>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cbostm {
+
+class PoseEstimator;
+
+// A reference cloud as stored beside a template: points in the object frame O, VIEWPOINT = W_T_O.
+void write_reference_cloud(const std::filesystem::path& path, const std::vector<Eigen::Vector3f>& world_points,
+                           const Eigen::Isometry3d& W_T_O);
+
+class ObjectPoser {
+ public:
+  ObjectPoser();
+  ~ObjectPoser();
+  ObjectPoser(const ObjectPoser&) = delete;
+  ObjectPoser& operator=(const ObjectPoser&) = delete;
+
+  // Sets c.pose when a template of the object has a reference, and returns an empty string;
+  // otherwise returns why there is no pose ("no reference" when none was recorded).
+  // Hinged objects use the reference of their first label (the closed leaf) and report the angle.
+  std::string attach(Classification& c, const ObjectSpec& object, const std::vector<const Template*>& templates,
+                     const Frame& frame, const Eigen::Isometry3d& W_T_S);
+
+ private:
+  const PoseEstimator& estimator_for(const ObjectSpec& object, const Template& t);
+  std::map<std::string, std::unique_ptr<PoseEstimator>> estimators_;  // by object id + reference file
+};
+
+}  // namespace cbostm
