@@ -1,5 +1,5 @@
 # The peers cbostm is compared with (docs/peers.md). ESF + nearest neighbour needs PCL's features
-# module, always there; PointNet needs libtorch and is built only when it is found.
+# module, always there; PointNet needs libtorch and is built with -DCBOSTM_POINTNET=ON when it is found.
 find_package(PCL 1.10 REQUIRED COMPONENTS features)
 target_sources(cbostm PRIVATE
   esf.cpp
@@ -9,13 +9,15 @@ target_sources(cbostm PRIVATE
 )
 target_link_libraries(cbostm PRIVATE ${PCL_FEATURES_LIBRARIES})
 
-option(CBOSTM_WITH_POINTNET "Build the PointNet peer when libtorch (Debian: libtorch-dev) is found" ON)
+# Off by default: linking libtorch (and the ~300 libraries it pulls in, OpenCV among them) into
+# libcbostm adds ~0.6 s of CPU to the start of every program that uses it, cboscan included.
+option(CBOSTM_POINTNET "Build the PointNet peer with libtorch (Debian: libtorch-dev) into libcbostm" OFF)
 # libtorch's imported targets name each other in generator expressions that are evaluated where
 # cbostm is defined (src/), so they must be global: find_package(... GLOBAL) needs CMake 3.24.
-if(CBOSTM_WITH_POINTNET AND CMAKE_VERSION VERSION_GREATER_EQUAL 3.24)
+if(CBOSTM_POINTNET AND CMAKE_VERSION VERSION_GREATER_EQUAL 3.24)
   find_package(Torch QUIET GLOBAL)
 endif()
-if(CBOSTM_WITH_POINTNET AND Torch_FOUND)
+if(CBOSTM_POINTNET AND Torch_FOUND)
   message(STATUS "cbostm: PointNet peer with libtorch ${Torch_VERSION}")
   target_sources(cbostm PRIVATE pointnet_torch.cpp)
   # libtorch only in this one file: its headers as system headers, its flags on it alone.
@@ -23,6 +25,8 @@ if(CBOSTM_WITH_POINTNET AND Torch_FOUND)
   target_include_directories(cbostm SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
   target_link_libraries(cbostm PRIVATE ${TORCH_LIBRARIES})
 else()
-  message(STATUS "cbostm: PointNet peer not built (no libtorch)")
+  if(CBOSTM_POINTNET)
+    message(WARNING "cbostm: CBOSTM_POINTNET is ON but libtorch was not found (or CMake < 3.24); PointNet not built")
+  endif()
   target_sources(cbostm PRIVATE pointnet_unavailable.cpp)
 endif()

@@ -12,8 +12,8 @@ struct PointNetClassifier::Impl {
 bool pointnet_available() { return false; }
 
 PointNetClassifier::PointNetClassifier(std::vector<std::string>, const PointNetOptions&) {
-  throw Error("PointNet: this cbostm was built without libtorch (install libtorch-dev, e.g. "
-              "tools/install-deps.sh --with-peers, and reconfigure)");
+  throw Error("PointNet: this cbostm was built without libtorch (install libtorch-dev, e.g. with "
+              "tools/install-deps.sh --with-peers, and configure with -DCBOSTM_POINTNET=ON)");
 }
 PointNetClassifier::~PointNetClassifier() = default;
 PointNetClassifier::PointNetClassifier(PointNetClassifier&&) noexcept = default;
