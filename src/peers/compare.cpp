@@ -37,7 +37,7 @@ struct ObjectPeers {
   std::vector<std::size_t> crop_labels;             // index into trained_labels
   std::vector<std::string> trained_labels;          // labels with training frames, in site order
   std::optional<PointNetClassifier> pointnet;
-  double threshold = 0.0;
+  std::optional<ObjectMatcher> matcher;  // cbostm itself, with the site's score and reject rule
 
   explicit ObjectPeers(HistogramDistance d) : esf(d) {}
 };
@@ -101,8 +101,7 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
       if (seen.count(l)) p.trained_labels.push_back(l);
     std::vector<const Template*> ptrs;
     for (const auto& t : p.templates) ptrs.push_back(&t);
-    if (o.reject_below.kind == RejectRule::Kind::fixed) p.threshold = o.reject_below.threshold;
-    if (o.reject_below.kind == RejectRule::Kind::automatic) p.threshold = auto_reject_threshold(o, ptrs).value_or(0.0);
+    p.matcher.emplace(o, ptrs);
     if (!with_pointnet || p.crops.empty()) continue;
     for (std::size_t i = 0; i < p.templates.size(); ++i) {
       const auto it = std::find(p.trained_labels.begin(), p.trained_labels.end(), p.templates[i].label);
@@ -139,12 +138,7 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
     const std::string file = dataset_relative(item.file, dataset);
 
     auto t0 = Clock::now();
-    std::vector<const Template*> ptrs;
-    ptrs.reserve(p.templates.size());
-    for (const auto& t : p.templates) ptrs.push_back(&t);
-    const auto occ = count_area_occupancy(frame.points, frame.W_T_S, obj.area, obj.grid);
-    const auto c = classify_signature(signature_from_counts(occ.counts, obj.min_points), occ.points_in_area, obj, ptrs,
-                                      p.threshold);
+    const auto c = p.matcher->classify(frame, frame.W_T_S);
     cbo.frame_seconds.push_back(seconds_since(t0));
     cbo.predictions.push_back({file, obj.id, obj.model, item.label, c.label, c.score});
 
