@@ -391,11 +391,24 @@ SynthFrame render_object_frame(const World& world, const FrameRequest& req) {
     add_carton(scene, object.W_T_F * at(p.x(), p.y(), size.z() / 2) * rz_deg(between(-180.0, 180.0)), size);
   }
   if (req.split == Split::test && uniform(rng) < req.person_probability) {
-    const Eigen::Vector2d p = on_wall ? Eigen::Vector2d(between(-1.5, 1.5), between(-1.8, -0.3))
-                                      : Eigen::Vector2d(between(-2.2, 1.0), between(-1.2, 1.2));
-    add_person(scene, object.W_T_F * at(p.x(), p.y(), 0.0) * rz_deg(between(-180.0, 180.0)), 1.72 + 0.08 * gauss(rng),
-               Material{between(0.05, 0.7), false});
-    out.truth.person = true;
+    // A passer-by, but never in the line of sight: a person hiding the object would make the frame's
+    // true state "obstructed", not its label (the obstructed label has its own person occluder).
+    const Eigen::Vector2d eye = object.stop.translation().head<2>();
+    const Eigen::Vector2d target = object.area.center.head<2>();
+    const auto clear_of_sight = [&](const Eigen::Vector2d& q) {
+      const Eigen::Vector2d d = target - eye;
+      const double t = std::clamp((q - eye).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      return (q - (eye + t * d)).norm() > 0.25 + 0.5 * object.area.size.head<2>().maxCoeff();
+    };
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      const Eigen::Vector2d p = on_wall ? Eigen::Vector2d(between(-1.5, 1.5), between(-1.8, -0.3))
+                                        : Eigen::Vector2d(between(-2.2, 1.0), between(-1.2, 1.2));
+      const Eigen::Isometry3d W_T_P = object.W_T_F * at(p.x(), p.y(), 0.0) * rz_deg(between(-180.0, 180.0));
+      if (!clear_of_sight(W_T_P.translation().head<2>())) continue;
+      add_person(scene, W_T_P, 1.72 + 0.08 * gauss(rng), Material{between(0.05, 0.7), false});
+      out.truth.person = true;
+      break;
+    }
   }
 
   // Where the robot really stops, where it believes it is, and where its sensor really looks from.
