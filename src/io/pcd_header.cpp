@@ -2,6 +2,8 @@
 
 #include <cbostm/error.hpp>
 
+#include "io/text_fields.hpp"
+
 #include <fmt/core.h>
 #include <fmt/format.h>
 
@@ -25,18 +27,6 @@ bool printable(std::string_view s) {
     if (u >= 0x7f) return false;
   }
   return true;
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
 }
 
 std::optional<std::uint64_t> to_uint(std::string_view s) {
@@ -77,7 +67,7 @@ class HeaderParser {
       const std::string_view line = text.substr(pos, end - pos);
       pos = nl == std::string_view::npos ? text.size() : nl + 1;
       ++line_no;
-      const std::vector<std::string_view> tok = split(line);
+      const std::vector<std::string_view> tok = split_fields(line);
       if (tok.empty() || tok.front().front() == '#') continue;
       if (!printable(line)) {
         fail(line_no, "header", "not a PCD header line (unreadable bytes; is this a PCD file?)");

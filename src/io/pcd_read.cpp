@@ -6,6 +6,7 @@
 #include "io/cloud_xyz.hpp"
 #include "io/pcd_header.hpp"
 #include "io/pcl_quiet.hpp"
+#include "io/pcl_read.hpp"
 #include "io/readers.hpp"
 #include "io/scratch_buffer.hpp"
 
@@ -179,20 +180,8 @@ void decode_compressed(const PcdHeader& h, std::uintmax_t file_size, const std::
 
 // ascii data goes through PCL's reader, after check_ascii made sure it cannot trip over it.
 void decode_ascii_with_pcl(const PcdHeader& h, const std::string& name, Frame& frame) {
-  silence_pcl_console();
-  pcl::PCLPointCloud2 cloud;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  int rc = -1;
-  try {
-    rc = pcl::PCDReader().read(name, cloud, origin, orientation, version);
-  } catch (const std::exception& e) {
-    throw Error(fmt::format("{}: data: PCL failed to read the ascii data: {}", name, e.what()));
-  } catch (...) {
-    throw Error(fmt::format("{}: data: PCL failed to read the ascii data", name));
-  }
-  if (rc != 0) throw Error(fmt::format("{}: data: PCL could not read the ascii data", name));
+  pcl::PCLPointCloud2 cloud = read_with_pcl<pcl::PCDReader>(name, "data: PCL failed to read the ascii data",
+                                                             "data: PCL could not read the ascii data");
   if (cloud.width != h.width || cloud.height != h.height) {
     throw Error(fmt::format("{}: data: PCL read {} x {} points where the header says {} x {}", name, cloud.width,
                             cloud.height, h.width, h.height));

@@ -1,9 +1,12 @@
 // read_ply: our header scan for the checks and messages, then PCL's PLYReader into a blob.
+
 #include <cbostm/error.hpp>
 
 #include "io/cloud_xyz.hpp"
 #include "io/pcl_quiet.hpp"
+#include "io/pcl_read.hpp"
 #include "io/readers.hpp"
+#include "io/text_fields.hpp"
 
 #include <fmt/core.h>
 #include <pcl/io/ply_io.h>
@@ -46,18 +49,6 @@ std::optional<std::size_t> type_size(std::string_view t) {
   return std::nullopt;
 }
 
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
-
 PlyHeader parse_header(std::string_view text, const std::string& name) {
   const auto fail = [&](int line, const std::string& what) {
     throw Error(fmt::format("{}: header line {}: {}", name, line, what));
@@ -71,7 +62,7 @@ PlyHeader parse_header(std::string_view text, const std::string& name) {
     const std::string_view line = text.substr(pos, nl - pos);
     pos = nl + 1;
     ++line_no;
-    const auto tok = split(line);
+    const auto tok = split_fields(line);
     if (line_no == 1) {
       if (tok.size() != 1 || tok[0] != "ply") fail(1, "not a PLY file (the first line is not 'ply')");
       continue;
@@ -167,20 +158,8 @@ Frame read_ply(const std::filesystem::path& path, std::uintmax_t file_size) {
     }
   }
 
-  silence_pcl_console();
-  pcl::PCLPointCloud2 cloud;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  int rc = -1;
-  try {
-    rc = pcl::PLYReader().read(name, cloud, origin, orientation, version);
-  } catch (const std::exception& e) {
-    throw Error(fmt::format("{}: PCL failed to read the PLY file: {}", name, e.what()));
-  } catch (...) {
-    throw Error(fmt::format("{}: PCL failed to read the PLY file", name));
-  }
-  if (rc != 0) throw Error(fmt::format("{}: PCL could not parse the PLY file (corrupt or truncated?)", name));
+  pcl::PCLPointCloud2 cloud = read_with_pcl<pcl::PLYReader>(name, "PCL failed to read the PLY file",
+                                                             "PCL could not parse the PLY file (corrupt or truncated?)");
   const std::uint64_t got = std::uint64_t{cloud.width} * cloud.height;
   if (got != vertex->count) {
     throw Error(fmt::format("{}: data: PCL read {} vertices where the header declares {} (file truncated?)", name, got,

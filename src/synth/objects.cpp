@@ -1,5 +1,7 @@
 #include <cbostm/synth/objects.hpp>
 
+#include "transforms.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,18 +9,6 @@
 
 namespace cbostm::synth {
 namespace {
-
-Eigen::Isometry3d at(double x, double y, double z) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(x, y, z);
-  return T;
-}
-
-Eigen::Isometry3d rz_deg(double deg) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return T;
-}
 
 // An axis-aligned box of the local frame L (corners lo, hi), placed by W_T_L.
 int box_in(Scene& s, const Eigen::Isometry3d& W_T_L, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Material m,

@@ -1,5 +1,7 @@
 #include <cbostm/synth/world.hpp>
 
+#include "transforms.hpp"
+
 #include <cbostm/error.hpp>
 #include <cbostm/pose.hpp>
 #include <cbostm/synth/render.hpp>
@@ -14,18 +16,6 @@
 
 namespace cbostm::synth {
 namespace {
-
-Eigen::Isometry3d at(double x, double y, double z) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(x, y, z);
-  return T;
-}
-
-Eigen::Isometry3d rz_deg(double deg) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return T;
-}
 
 Eigen::Isometry3d north_wall(double x) { return at(x, 4.0, 0.0); }
 Eigen::Isometry3d south_wall(double x) { return at(x, 0.0, 0.0) * rz_deg(180.0); }
