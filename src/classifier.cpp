@@ -211,7 +211,7 @@ std::vector<Classification> SiteClassifier::classify(const Frame& frame, const E
     out.push_back(classify_object(frame, W_T_S, site_.object(*only)));
     return out;
   }
-  const ViewCone cone(frame);
+  std::optional<ViewCone> cone;  // read off the frame only when an area comes up short of points
   const Eigen::Isometry3d S_T_W = W_T_S.inverse();
   for (const auto& o : site_.objects) {
     const ObjectMatcher& m = matchers_.at(o.id);
@@ -220,7 +220,10 @@ std::vector<Classification> SiteClassifier::classify(const Frame& frame, const E
     // In view: enough points in the area, or the area's centre inside the frame's view cone (an
     // obstruction close to the camera leaves the area empty, and that is worth reporting).
     const bool enough_points = occ.points_in_area >= std::max<std::size_t>(o.min_area_points, 1);
-    if (!enough_points && !cone.sees(S_T_W * o.area.center)) continue;
+    if (!enough_points) {
+      if (!cone) cone.emplace(frame);
+      if (!cone->sees(S_T_W * o.area.center)) continue;
+    }
     out.push_back(m.classify(signature_from_counts(occ.counts, o.min_points), occ.points_in_area));
   }
   return out;

@@ -35,7 +35,7 @@ const PoseEstimator& ObjectPoser::estimator_for(const ObjectSpec& object, const 
     options.hinge = HingeConstraint{*object.hinge};
     options.min_fitness = 0.25;  // the area also holds the frame, which the leaf does not explain
   }
-  auto est = std::make_unique<PoseEstimator>(read_reference_cloud(t.reference, ref.W_T_S), options);
+  auto est = std::make_unique<PoseEstimator>(reference_from_cloud(ref, ref.W_T_S), options);
   return *estimators_.emplace(key, std::move(est)).first->second;
 }
 

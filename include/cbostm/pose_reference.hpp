@@ -1,6 +1,8 @@
 #pragma once
 // What a pose is estimated against: a cloud of the object in its own frame O, the world pose it
 // stands for, and the rigid symmetries that leave it unchanged. Method and conventions in docs/pose.md.
+#include <cbostm/frame.hpp>
+
 #include <Eigen/Geometry>
 
 #include <filesystem>
@@ -39,6 +41,9 @@ struct PoseReference {
 
 // A model file (.pcd or .ply) whose points are already in O; NaN points are dropped. Throws
 // cbostm::Error naming the file when it cannot be read or holds fewer than 10 points.
+// A cloud already read whose points are in O (NaN points dropped); throws below 10 points.
+[[nodiscard]] PoseReference reference_from_cloud(const Frame& cloud_in_O, const Eigen::Isometry3d& W_T_O);
+
 [[nodiscard]] PoseReference read_reference_cloud(const std::filesystem::path& path,
                                                  const Eigen::Isometry3d& W_T_O = Eigen::Isometry3d::Identity());
 

@@ -88,17 +88,19 @@ PoseReference reference_from_world_points(const std::vector<Eigen::Vector3f>& wo
   return ref;
 }
 
-PoseReference read_reference_cloud(const std::filesystem::path& path, const Eigen::Isometry3d& W_T_O) {
-  const Frame frame = read_frame(path);
+PoseReference reference_from_cloud(const Frame& cloud_in_O, const Eigen::Isometry3d& W_T_O) {
   PoseReference ref;
   ref.W_T_O = W_T_O;
-  ref.source = path.string();
-  for (const Eigen::Vector3f& p : frame.points)
+  ref.source = cloud_in_O.source;
+  for (const Eigen::Vector3f& p : cloud_in_O.points)
     if (p.allFinite()) ref.points.push_back(p);
   if (ref.points.size() < 10)
-    throw Error(fmt::format("{}: {} valid points; a pose reference needs at least 10", path.string(),
-                            ref.points.size()));
+    throw Error(fmt::format("{}: {} valid points; a pose reference needs at least 10", ref.source, ref.points.size()));
   return ref;
+}
+
+PoseReference read_reference_cloud(const std::filesystem::path& path, const Eigen::Isometry3d& W_T_O) {
+  return reference_from_cloud(read_frame(path), W_T_O);
 }
 
 }  // namespace cbostm
