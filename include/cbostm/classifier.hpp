@@ -16,6 +16,8 @@ struct PoseEstimate {
   double fitness = 0.0;                // share of points explained by the reference, in [0, 1]
   double rmse = 0.0;                   // [m] of the inliers
   std::optional<double> angle_deg;     // opening angle about the hinge, for hinged objects
+  // The reference's rigid symmetries in O (W_T_O * S fits as well as W_T_O), for scoring against a truth.
+  std::vector<Eigen::Isometry3d> symmetries;
 };
 
 struct Classification {

@@ -256,6 +256,7 @@ struct PoseEstimator::Impl {
     pose.fitness = fit.fitness;
     pose.rmse = fit.rmse;
     if (options.hinge) pose.angle_deg = best.theta / kDeg;
+    else pose.symmetries = reference.symmetries;
     result.pose = pose;
     result.equivalent = std::move(equivalent);
     return result;
