@@ -4,6 +4,7 @@ target_sources(cbostm PRIVATE
   objects.cpp
   patrol.cpp
   preview.cpp
+  reference_models.cpp
   render.cpp
   scene.cpp
   sensor_model.cpp
