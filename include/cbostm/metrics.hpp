@@ -2,6 +2,8 @@
 // Classification metrics per model, as in the dissertation's chapter 5 (eq. 5.1-5.5): a confusion
 // matrix, one-vs-rest accuracy, precision, recall and F1 per label, and per model the overall
 // accuracy with unweighted (macro) means of the per-label figures. Definitions in docs/metrics.md.
+#include <cbostm/pose_metrics.hpp>
+
 #include <cstddef>
 #include <filesystem>
 #include <limits>
@@ -38,6 +40,9 @@ struct ModelMetrics {
 struct MetricsReport {
   std::vector<ModelMetrics> models;
   std::vector<std::string> warnings;  // every 0/0 reported as 0, by model and label
+  // Pose errors per model (compute_pose_metrics), for the models whose test truth carries a pose
+  // or an angle; empty when nothing was scored. Filled by the caller (cboscan eval).
+  std::vector<ModelPoseMetrics> pose;
 };
 
 // label_order: per model, labels in report order (from the site file). Labels seen in the
@@ -52,11 +57,13 @@ struct MetricsReport {
 [[nodiscard]] std::map<std::string, std::vector<std::string>> site_label_order(const Site& site);
 
 // {"models": {"<model>": {"labels", "confusion", "support", "accuracy", "precision", "recall",
-// "f1", "per_label": {"<label>": {...}}}}, "warnings": [...]}; schema in docs/metrics.md.
+// "f1", "per_label": {"<label>": {...}}, "pose_error": {...}}}, "warnings": [...]}; schema in
+// docs/metrics.md. "pose_error" only for the models in report.pose.
 [[nodiscard]] std::string metrics_json(const MetricsReport& report);
 
 // Plain-text tables for a terminal: per model the confusion matrix and the per-label table, then
-// one summary table of all models. Percentages with two decimals.
+// one summary table of all models, then (when report.pose is not empty) the pose errors.
+// Percentages with two decimals.
 [[nodiscard]] std::string metrics_tables(const MetricsReport& report);
 
 // CSV with a header holding at least model, truth and predicted (any order; file, object and
@@ -68,5 +75,10 @@ struct MetricsReport {
 // Atomic: the file appears complete or not at all.
 void write_predictions_csv(const std::filesystem::path& path,
                            const std::vector<Prediction>& predictions);
+// The same, and when `poses` is not empty the columns pose (yes/no), pose_reason, fitness,
+// angle_deg, position_error_m, rotation_error_deg, angle_error_deg, from the observation with the
+// same file (empty fields for frames without one, and for values that do not apply).
+void write_predictions_csv(const std::filesystem::path& path, const std::vector<Prediction>& predictions,
+                           const std::vector<PoseObservation>& poses);
 
 }  // namespace cbostm

@@ -2,7 +2,35 @@
 #include <cbostm/json.hpp>
 #include <cbostm/metrics.hpp>
 
+#include <algorithm>
+
 namespace cbostm {
+namespace {
+
+void stats_json(JsonWriter& w, const char* name, const ErrorStats& s) {
+  w.key(name).begin_object();
+  w.key("count").value(s.count);
+  w.key("median").value(s.median);  // null when count is 0
+  w.key("p95").value(s.p95);
+  w.key("max").value(s.max);
+  w.end_object();
+}
+
+void pose_json(JsonWriter& w, const ModelPoseMetrics& p) {
+  w.key("pose_error").begin_object();
+  w.key("frames").value(p.frames);
+  w.key("with_pose").value(p.with_pose);
+  w.key("without_pose").value(p.without_pose);
+  w.key("no_pose_reasons").begin_object();
+  for (const auto& [reason, count] : p.reasons) w.key(reason).value(count);
+  w.end_object();
+  stats_json(w, "position_m", p.position_m);
+  stats_json(w, "rotation_deg", p.rotation_deg);
+  stats_json(w, "angle_deg", p.angle_deg);
+  w.end_object();
+}
+
+}  // namespace
 
 std::string metrics_json(const MetricsReport& report) {
   JsonWriter w;
@@ -35,6 +63,9 @@ std::string metrics_json(const MetricsReport& report) {
       w.end_object();
     }
     w.end_object();
+    const auto pose = std::find_if(report.pose.begin(), report.pose.end(),
+                                   [&](const ModelPoseMetrics& p) { return p.model == m.model; });
+    if (pose != report.pose.end()) pose_json(w, *pose);
     w.end_object();
   }
   w.end_object();

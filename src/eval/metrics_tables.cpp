@@ -62,6 +62,10 @@ std::string metrics_tables(const MetricsReport& report) {
   }
   out += "Results per model\n\n";
   out += eval::summary_table(report).text();
+  if (!report.pose.empty()) {
+    out += "\nPose errors per model (median / 95th percentile / max over the frames with a pose)\n\n";
+    out += eval::pose_table(report.pose).text();
+  }
   return out;
 }
 

@@ -9,5 +9,6 @@ namespace cbostm::eval {
 [[nodiscard]] Table confusion_table(const ModelMetrics& m);   // rows true, columns predicted
 [[nodiscard]] Table per_label_table(const ModelMetrics& m);   // Label | Accuracy (%) | ... | Support
 [[nodiscard]] Table summary_table(const MetricsReport& report);  // Model | Accuracy (%) | ... | Support
+[[nodiscard]] Table pose_table(const std::vector<ModelPoseMetrics>& models);  // Model | Frames | Pose | ...
 
 }  // namespace cbostm::eval

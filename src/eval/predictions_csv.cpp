@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -199,12 +200,31 @@ std::vector<Prediction> read_predictions_csv(const std::filesystem::path& path) 
 }
 
 void write_predictions_csv(const std::filesystem::path& path, const std::vector<Prediction>& predictions) {
-  std::string text = "file,object,model,truth,predicted,score\n";
+  write_predictions_csv(path, predictions, {});
+}
+
+void write_predictions_csv(const std::filesystem::path& path, const std::vector<Prediction>& predictions,
+                           const std::vector<PoseObservation>& poses) {
+  std::map<std::string, const PoseObservation*> pose_of;
+  for (const PoseObservation& o : poses) pose_of.emplace(o.file, &o);
+  // Shortest text that reads back to the same double; empty for NaN.
+  auto number = [](double v) { return std::isnan(v) ? std::string() : fmt::format("{}", v); };
+  std::string text = "file,object,model,truth,predicted,score";
+  if (!poses.empty()) text += ",pose,pose_reason,fitness,angle_deg,position_error_m,rotation_error_deg,angle_error_deg";
+  text += '\n';
   for (const Prediction& p : predictions) {
     text += csv_field(p.file) + ',' + csv_field(p.object) + ',' + csv_field(p.model) + ',' + csv_field(p.truth) +
-            ',' + csv_field(p.predicted) + ',';
-    // Shortest text that reads back to the same double.
-    if (!std::isnan(p.score)) text += fmt::format("{}", p.score);
+            ',' + csv_field(p.predicted) + ',' + number(p.score);
+    if (!poses.empty()) {
+      const auto it = pose_of.find(p.file);
+      if (it == pose_of.end()) {
+        text += ",,,,,,,";
+      } else {
+        const PoseObservation& o = *it->second;
+        text += fmt::format(",{},{},{},{},{},{},{}", o.estimated ? "yes" : "no", csv_field(o.reason), number(o.fitness),
+                            number(o.angle_deg), number(o.position_m), number(o.rotation_deg), number(o.angle_error_deg));
+      }
+    }
     text += '\n';
   }
   write_file_atomically(path, text);

@@ -104,6 +104,15 @@ void write_report(const std::filesystem::path& dir, const MetricsReport& report,
     md += escaped(eval::per_label_table(m)).markdown() + "\n";
   }
 
+  if (!report.pose.empty()) {
+    md += "## Pose errors\n\n";
+    md += "Per model, over the test frames whose truth carries a pose or an opening angle: median / 95th "
+          "percentile / maximum of the position error (cm), the rotation error (the angle of "
+          "R_est^-1 R_true, least over the model's symmetries) and the opening-angle error |est - truth| (deg), "
+          "over the frames that got a pose. Definitions in docs/metrics.md.\n\n";
+    md += escaped(eval::pose_table(report.pose)).markdown() + "\n";
+  }
+
   md += "## Warnings\n\n";
   if (report.warnings.empty()) {
     md += "None.\n";

@@ -9,7 +9,10 @@
 #include <cbostm/dataset.hpp>
 #include <cbostm/io.hpp>
 #include <cbostm/metrics.hpp>
+#include <cbostm/object_pose.hpp>
 #include <cbostm/occupancy.hpp>
+#include <cbostm/pose_metrics.hpp>
+#include <cbostm/pose_truth.hpp>
 #include <cbostm/recorder.hpp>
 #include <cbostm/report.hpp>
 
@@ -20,6 +23,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <thread>
 
 namespace cboscan {
@@ -61,6 +66,60 @@ std::string relative_to(const std::filesystem::path& p, const std::filesystem::p
   return std::filesystem::relative(p, base).generic_string();
 }
 
+// Hands each worker an ObjectPoser of its own (a poser caches estimators and is not shared).
+class PoserPool {
+ public:
+  std::unique_ptr<cbostm::ObjectPoser> take() {
+    const std::lock_guard lock(mutex_);
+    if (free_.empty()) return std::make_unique<cbostm::ObjectPoser>();
+    auto p = std::move(free_.back());
+    free_.pop_back();
+    return p;
+  }
+  void give(std::unique_ptr<cbostm::ObjectPoser> p) {
+    const std::lock_guard lock(mutex_);
+    free_.push_back(std::move(p));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<cbostm::ObjectPoser>> free_;
+};
+
+// DATASET/references/<object>.pcd (a model in O, VIEWPOINT = W_T_O) for the templates recorded from
+// train/, so that eval can estimate poses.
+void attach_dataset_references(const std::filesystem::path& dataset, std::vector<cbostm::Template>& templates) {
+  std::map<std::string, std::filesystem::path> found;
+  for (auto& t : templates) {
+    auto it = found.find(t.object_id);
+    if (it == found.end()) {
+      const std::filesystem::path ref = dataset / "references" / (t.object_id + ".pcd");
+      std::error_code ec;
+      it = found.emplace(t.object_id, std::filesystem::is_regular_file(ref, ec) ? std::filesystem::absolute(ref)
+                                                                                : std::filesystem::path())
+               .first;
+    }
+    if (!it->second.empty()) t.reference = it->second;
+  }
+}
+
+// Per object with a reference: the symmetries to score against when the estimate lists none (a
+// model read from a file carries none), from the reference cloud when all the object's templates
+// share one; empty otherwise.
+std::map<std::string, std::vector<Eigen::Isometry3d>> reference_symmetries(
+    const std::map<std::string, std::vector<const cbostm::Template*>>& by_object) {
+  std::map<std::string, std::vector<Eigen::Isometry3d>> out;
+  for (const auto& [object, templates] : by_object) {
+    std::set<std::filesystem::path> refs;
+    for (const cbostm::Template* t : templates)
+      if (!t->reference.empty()) refs.insert(t->reference);
+    if (refs.empty()) continue;
+    out[object] = refs.size() == 1 ? cbostm::model_symmetries(cbostm::read_frame(*refs.begin()).points)
+                                   : std::vector<Eigen::Isometry3d>{};
+  }
+  return out;
+}
+
 void run(const EvalOptions& o) {
   const std::filesystem::path dataset = o.dataset;
   const cbostm::Site site = cbostm::load_site(dataset / "site.yaml");
@@ -89,6 +148,7 @@ void run(const EvalOptions& o) {
       bar.tick(templates[i].source);
     });
     bar.finish();
+    attach_dataset_references(dataset, templates);
   }
 
   std::map<std::string, std::vector<const cbostm::Template*>> by_object;
@@ -103,18 +163,41 @@ void run(const EvalOptions& o) {
     if (by_object[item.object_id].empty())
       throw cbostm::Error(fmt::format("{}: no templates for object {}", dataset.string(), item.object_id));
 
+  // Poses are scored for the objects with a reference, on frames whose truth has a pose or an angle.
+  const auto symmetries = reference_symmetries(by_object);
+  PoserPool posers;
+
   std::vector<cbostm::Prediction> predictions(test.size());
+  std::vector<std::optional<cbostm::PoseObservation>> pose_of(test.size());
   ProgressBar bar(test.size(), "classifying");
   std::mutex bar_mutex;
   parallel_for(test.size(), jobs, [&](std::size_t i) {
     const cbostm::ObjectSpec& obj = site.object(test[i].object_id);
     const cbostm::Frame frame = cbostm::read_frame(test[i].file);
-    const auto c = matchers.at(obj.id).classify(frame, frame.W_T_S);
+    auto c = matchers.at(obj.id).classify(frame, frame.W_T_S);
     predictions[i] = {relative_to(test[i].file, dataset), obj.id, obj.model, test[i].label, c.label, c.score};
+    if (const auto sym = symmetries.find(obj.id); sym != symmetries.end()) {
+      const cbostm::PoseTruth truth = cbostm::read_pose_truth(cbostm::truth_sidecar_of(test[i].file));
+      if (!truth.empty()) {
+        auto poser = posers.take();
+        const std::string reason = poser->attach(c, obj, by_object.at(obj.id), frame, frame.W_T_S);
+        posers.give(std::move(poser));
+        const cbostm::PoseEstimate* est = c.pose ? &*c.pose : nullptr;
+        cbostm::PoseObservation o =
+            cbostm::score_pose(truth, est, reason, est && !est->symmetries.empty() ? est->symmetries : sym->second);
+        o.file = predictions[i].file;
+        o.object = obj.id;
+        o.model = obj.model;
+        pose_of[i] = std::move(o);
+      }
+    }
     const std::lock_guard lock(bar_mutex);
     bar.tick(predictions[i].file);
   });
   bar.finish();
+  std::vector<cbostm::PoseObservation> poses;
+  for (auto& o : pose_of)
+    if (o) poses.push_back(std::move(*o));
 
   std::map<std::string, std::vector<std::string>> label_order;
   for (const auto& obj : site.objects) {
@@ -122,7 +205,8 @@ void run(const EvalOptions& o) {
     for (const auto& l : obj.labels)
       if (std::find(labels.begin(), labels.end(), l) == labels.end()) labels.push_back(l);
   }
-  const cbostm::MetricsReport report = cbostm::compute_metrics(predictions, label_order);
+  cbostm::MetricsReport report = cbostm::compute_metrics(predictions, label_order);
+  report.pose = cbostm::compute_pose_metrics(poses);
   for (const auto& w : report.warnings) fmt::print(stderr, "cboscan: warning: {}\n", w);
   if (o.json) {
     fmt::print("{}\n", cbostm::metrics_json(report));
@@ -135,7 +219,7 @@ void run(const EvalOptions& o) {
       const cbostm::TemplateStore store(out / "templates");
       for (const auto& t : templates) (void)store.add(t);
     }
-    cbostm::write_predictions_csv(out / "predictions.csv", predictions);
+    cbostm::write_predictions_csv(out / "predictions.csv", predictions, poses);
     cbostm::write_file_atomically(out / "metrics.json", cbostm::metrics_json(report) + "\n");
     cbostm::write_report(out, report, {"cbostm evaluation", dataset.string(), "cboscan eval " + o.dataset, utc_now_iso8601()});
     if (!o.json) fmt::print("\nwrote {}/predictions.csv, metrics.json, report.md\n", out.string());

@@ -1,0 +1,32 @@
+// The pose and angle of a truth sidecar (include/cbostm/pose_truth.hpp).
+#include <cbostm/pose_truth.hpp>
+
+#include "yaml_util.hpp"
+
+#include <cbostm/pose.hpp>
+
+namespace cbostm {
+
+std::filesystem::path truth_sidecar_of(const std::filesystem::path& frame) {
+  std::filesystem::path p = frame;
+  p.replace_extension(".truth.yaml");
+  return p;
+}
+
+PoseTruth read_pose_truth(const std::filesystem::path& truth_yaml) {
+  PoseTruth truth;
+  std::error_code ec;
+  if (!std::filesystem::exists(truth_yaml, ec)) return truth;
+  const YAML::Node root = yaml::load_file(truth_yaml);
+  const yaml::Reader r(truth_yaml);
+  if (root.IsNull()) return truth;  // an empty sidecar says nothing
+  if (!root.IsMap()) r.fail(root, "truth", "expected a map of keys (object, label, pose, angle, ...)");
+  if (const YAML::Node pose = root["pose"]; pose.IsDefined()) {
+    r.expect_map(pose, "pose", {"xyz", "rpy"});
+    truth.W_T_O = pose_from_xyz_rpy_deg(r.vec3(pose, "xyz"), r.vec3(pose, "rpy"));
+  }
+  if (root["angle"].IsDefined()) truth.angle_deg = r.number(root, "angle");
+  return truth;
+}
+
+}  // namespace cbostm
