@@ -1,5 +1,20 @@
 #include <cbostm/occupancy.hpp>
 
+#include <climits>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define CBOSTM_OCCUPANCY_AVX2 1
+#include <immintrin.h>
+#endif
+
+// Both loops must round alike: no contraction of a*b+c into one FMA, even when the library is
+// built with an -march that has FMA (the default x86-64-v2 has none).
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 namespace cbostm {
 namespace {
 
@@ -26,17 +41,15 @@ struct CellMapping {
   }
 };
 
-}  // namespace
-
-AreaOccupancy count_area_occupancy(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& W_T_S,
-                                   const AreaBox& area, const GridShape& grid) {
-  const CellMapping map(W_T_S, area, grid);
-  AreaOccupancy out;
-  out.counts.assign(grid.cells(), 0);
+// The reference loop, one point at a time. Eigen evaluates each row of R * p + t as
+// (R(i,0)*x + (R(i,1)*y + R(i,2)*z)) + t(i) in float without FMA under -march=x86-64-v2; the
+// AVX2 loop below does the same operations in the same order, which is what makes it bit-exact.
+void count_scalar(const Eigen::Vector3f* first, const Eigen::Vector3f* last, const CellMapping& map,
+                  const GridShape& grid, AreaOccupancy& out) {
   const auto nx = static_cast<std::size_t>(grid.nx);
   const auto nxy = nx * static_cast<std::size_t>(grid.ny);
-  for (const Eigen::Vector3f& p : points) {
-    const Eigen::Vector3f u = map.R * p + map.t;
+  for (const Eigen::Vector3f* p = first; p != last; ++p) {
+    const Eigen::Vector3f u = map.R * *p + map.t;
     if (!map.inside(u)) continue;
     const auto ix = static_cast<std::size_t>(u.x());
     const auto iy = static_cast<std::size_t>(u.y());
@@ -44,8 +57,133 @@ AreaOccupancy count_area_occupancy(const std::vector<Eigen::Vector3f>& points, c
     ++out.counts[ix + nx * iy + nxy * iz];
     ++out.points_in_area;
   }
+}
+
+#ifdef CBOSTM_OCCUPANCY_AVX2
+
+// The mapping as plain floats, so no Eigen type crosses into the AVX2-compiled function.
+struct RowMapping {
+  float r[3][3];  // r[i][k] = R(i, k)
+  float t[3];
+  float n[3];
+  int nx, nxy;
+
+  explicit RowMapping(const CellMapping& m, const GridShape& grid) {
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 3; ++k) r[i][k] = m.R(i, k);
+      t[i] = m.t(i);
+    }
+    n[0] = m.nx;
+    n[1] = m.ny;
+    n[2] = m.nz;
+    nx = grid.nx;
+    nxy = grid.nx * grid.ny;
+  }
+};
+
+// Eight points per step: three loads of 24 packed floats, split into x, y and z lanes, mapped and
+// tested in one go; only steps with a point inside touch the counts. "avx2" only, never "fma":
+// a fused multiply-add rounds once instead of twice and would move points on cell faces.
+// Returns the number of points of the first (n / 8) * 8 that were counted.
+__attribute__((target("avx2"))) std::size_t count_avx2(const float* xyz, std::size_t n, const RowMapping& m,
+                                                       std::uint32_t* counts) {
+  // After the blends, lane k of x holds the x of point (0,3,6,1,4,7,2,5)[k]; y and z hold the
+  // same points rotated by one and two lanes, which the permutes undo. The order of points among
+  // lanes does not matter for counting.
+  const __m256i rotate_y = _mm256_setr_epi32(1, 2, 3, 4, 5, 6, 7, 0);
+  const __m256i rotate_z = _mm256_setr_epi32(2, 3, 4, 5, 6, 7, 0, 1);
+  __m256 r[3][3];
+  __m256 t[3];
+  __m256 lim[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) r[i][k] = _mm256_set1_ps(m.r[i][k]);
+    t[i] = _mm256_set1_ps(m.t[i]);
+    lim[i] = _mm256_set1_ps(m.n[i]);
+  }
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256i nx = _mm256_set1_epi32(m.nx);
+  const __m256i nxy = _mm256_set1_epi32(m.nxy);
+  alignas(32) std::int32_t cell[8];
+  std::size_t in = 0;
+  const std::size_t steps = n / 8;
+  for (std::size_t s = 0; s < steps; ++s, xyz += 24) {
+    const __m256 a = _mm256_loadu_ps(xyz);
+    const __m256 b = _mm256_loadu_ps(xyz + 8);
+    const __m256 c = _mm256_loadu_ps(xyz + 16);
+    const __m256 x = _mm256_blend_ps(_mm256_blend_ps(a, b, 0x92), c, 0x24);
+    const __m256 y = _mm256_permutevar8x32_ps(_mm256_blend_ps(_mm256_blend_ps(a, b, 0x24), c, 0x49), rotate_y);
+    const __m256 z = _mm256_permutevar8x32_ps(_mm256_blend_ps(_mm256_blend_ps(a, b, 0x49), c, 0x92), rotate_z);
+    __m256 u[3];
+    __m256 keep = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+    for (int i = 0; i < 3; ++i) {
+      const __m256 yz = _mm256_add_ps(_mm256_mul_ps(r[i][1], y), _mm256_mul_ps(r[i][2], z));
+      u[i] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(r[i][0], x), yz), t[i]);
+      // Ordered comparisons: NaN is never inside, as in the scalar loop.
+      keep = _mm256_and_ps(keep, _mm256_and_ps(_mm256_cmp_ps(u[i], zero, _CMP_GE_OQ), _mm256_cmp_ps(u[i], lim[i], _CMP_LT_OQ)));
+    }
+    auto mask = static_cast<unsigned>(_mm256_movemask_ps(keep));
+    if (mask == 0) continue;
+    // Truncation, as static_cast<std::size_t> on the non-negative values that are kept.
+    const __m256i ix = _mm256_cvttps_epi32(u[0]);
+    const __m256i iy = _mm256_cvttps_epi32(u[1]);
+    const __m256i iz = _mm256_cvttps_epi32(u[2]);
+    const __m256i idx = _mm256_add_epi32(ix, _mm256_add_epi32(_mm256_mullo_epi32(nx, iy), _mm256_mullo_epi32(nxy, iz)));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(cell), idx);
+    in += static_cast<std::size_t>(__builtin_popcount(mask));
+    for (; mask != 0; mask &= mask - 1) ++counts[cell[__builtin_ctz(mask)]];
+  }
+  return in;
+}
+
+bool cpu_has_avx2() {
+  __builtin_cpu_init();  // safe to call again; needed if we run before libgcc's constructor
+  return __builtin_cpu_supports("avx2") != 0;
+}
+
+#endif
+
+bool use_avx2() {
+#ifdef CBOSTM_OCCUPANCY_AVX2
+  static const bool yes = cpu_has_avx2();
+  return yes;
+#else
+  return false;
+#endif
+}
+
+}  // namespace
+
+AreaOccupancy count_area_occupancy_scalar(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& W_T_S,
+                                          const AreaBox& area, const GridShape& grid) {
+  const CellMapping map(W_T_S, area, grid);
+  AreaOccupancy out;
+  out.counts.assign(grid.cells(), 0);
+  count_scalar(points.data(), points.data() + points.size(), map, grid, out);
   return out;
 }
+
+AreaOccupancy count_area_occupancy(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& W_T_S,
+                                   const AreaBox& area, const GridShape& grid) {
+#ifdef CBOSTM_OCCUPANCY_AVX2
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "the AVX2 loop reads points as packed floats");
+  // The AVX2 loop indexes cells in int32; odd grids take the reference loop.
+  const bool grid_fits = grid.nx > 0 && grid.ny > 0 && grid.nz > 0 && grid.cells() <= static_cast<std::size_t>(INT_MAX);
+  if (use_avx2() && grid_fits) {
+    const CellMapping map(W_T_S, area, grid);
+    AreaOccupancy out;
+    out.counts.assign(grid.cells(), 0);
+    const std::size_t head = points.size() / 8 * 8;
+    if (head > 0)
+      out.points_in_area = count_avx2(reinterpret_cast<const float*>(points.data()), points.size(),
+                                      RowMapping(map, grid), out.counts.data());
+    count_scalar(points.data() + head, points.data() + points.size(), map, grid, out);
+    return out;
+  }
+#endif
+  return count_area_occupancy_scalar(points, W_T_S, area, grid);
+}
+
+const char* occupancy_kernel() { return use_avx2() ? "avx2" : "scalar"; }
 
 Signature signature_from_counts(const std::vector<std::uint32_t>& counts, std::uint32_t min_points) {
   Signature s(counts.size());

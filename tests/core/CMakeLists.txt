@@ -6,3 +6,4 @@ cbostm_add_test(test_core
   test_templates.cpp
   test_classifier.cpp
 )
+cbostm_add_test(test_occupancy_dispatch test_occupancy_dispatch.cpp)
