@@ -37,6 +37,9 @@ struct ObjectObservation {
   std::string label;    // the classifier's answer (on_reject when rejected)
   std::string state;    // ObjectSpec::state_of(label)
   std::optional<Eigen::Isometry3d> W_T_O;  // from the pose estimator, when it ran
+  // Where the object belongs: the W_T_O of the reference cloud the pose was estimated against (the
+  // object as it stood when the reference was recorded). When given it becomes the track's reference.
+  std::optional<Eigen::Isometry3d> expected_W_T_O;
 };
 
 // What one observation shows, before any confirmation.
@@ -68,7 +71,8 @@ struct KindTrack {
 
 struct ObjectTrack {
   std::array<KindTrack, kAnomalyKinds> kinds;  // indexed by AnomalyKind
-  // Where the object belongs: the first pose seen while the object was in order, unless set.
+  // Where the object belongs, for moved/rotated: the last expected_W_T_O observed, else the one
+  // given by set_reference(), else the first pose seen while the object was in order.
   std::optional<Eigen::Isometry3d> reference;
   [[nodiscard]] KindTrack& of(AnomalyKind k) { return kinds[static_cast<std::size_t>(k)]; }
   [[nodiscard]] const KindTrack& of(AnomalyKind k) const { return kinds[static_cast<std::size_t>(k)]; }
@@ -76,7 +80,9 @@ struct ObjectTrack {
 
 // The anomalies one observation of `object` shows at local `minute_of_day`, given the object's
 // reference pose. At most one of missing / obstructed / unknown / unexpected_state (they come from
-// the state), plus moved and rotated when a pose and a tolerance are there.
+// the state), plus moved and rotated when the state is in order and a pose, a reference and a
+// tolerance are there. Never moved/rotated for a hinged object: its pose is estimated as a turn about
+// the hinge, i.e. its opening, which the state already judges.
 [[nodiscard]] std::vector<Finding> assess(const ObjectSpec& object, const ObjectObservation& obs,
                                           const std::optional<Eigen::Isometry3d>& reference, int minute_of_day);
 
@@ -87,8 +93,9 @@ class AnomalyDetector {
 
   // Feeds one observation (in time order per object) and returns the alerts it raises or clears.
   // An alert of a kind is raised after `confirm` consecutive observations showing it, and cleared
-  // after `confirm` consecutive observations not showing it; observations without a pose leave
-  // moved/rotated as they are. Throws cbostm::Error for an object the site does not know.
+  // after `confirm` consecutive observations not showing it; observations without a pose (or of a
+  // hinged object, or not in order) leave moved/rotated as they are. Throws cbostm::Error for an
+  // object the site does not know.
   std::vector<AlertEvent> observe(const ObjectObservation& obs);
 
   [[nodiscard]] const std::map<std::string, ObjectTrack>& tracks() const { return tracks_; }

@@ -1,16 +1,18 @@
 #pragma once
-// The patrol loop for one frame: classify every object in view, estimate its state, feed the anomaly
-// detector, and commit the frame, its observations, the alerts and the detector's tracks to the
+// The patrol loop for one frame: classify every object in view, estimate its state and, where one of
+// its templates keeps a reference cloud, its pose (ObjectPoser), feed the anomaly detector, and commit the frame, its observations, the alerts and the detector's tracks to the
 // semantic map in one transaction. A frame the map already holds is skipped, so a patrol restarted
 // on the same inputs after a crash counts nothing twice. Memory does not grow with the run: the
 // only state kept is one track per object. Used by `cboscan patrol` (docs/patrol.md).
 #include <cbostm/anomaly.hpp>
 #include <cbostm/classifier.hpp>
+#include <cbostm/object_pose.hpp>
 #include <cbostm/patrol_input.hpp>
 #include <cbostm/semantic_map.hpp>
 #include <cbostm/site.hpp>
 #include <cbostm/template_store.hpp>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +31,8 @@ struct PatrolOutcome {
   std::string robot;
   std::size_t observations = 0;
   std::vector<AlertEvent> events;  // committed to the map
+  // Objects with a reference cloud that got no pose in this frame: "OBJECT: no pose: why".
+  std::vector<std::string> no_pose;
 };
 [[nodiscard]] const char* to_string(PatrolOutcome::Status s);
 
@@ -51,6 +55,10 @@ class PatrolRunner {
 
  private:
   void restore_tracks();  // the detector as the map has it (at start, and after a failed commit)
+  // Sets c.pose when the object has a reference cloud; returns the W_T_O that reference was recorded
+  // at (where the object belongs), or nullopt with `why` set when there is a reference but no pose.
+  std::optional<Eigen::Isometry3d> estimate_pose(Classification& c, const ObjectSpec& spec, const Frame& frame,
+                                                 const Eigen::Isometry3d& W_T_S, std::string& why);
 
   const Site& site_;
   TemplateStore& store_;
@@ -58,6 +66,8 @@ class PatrolRunner {
   PatrolConfig config_;
   std::optional<SiteClassifier> classifier_;  // rebuilt when the store reloads, for fresh thresholds
   AnomalyDetector detector_;
+  ObjectPoser poser_;
+  std::map<std::filesystem::path, Eigen::Isometry3d> reference_W_T_O_;  // VIEWPOINT of each reference cloud read
 };
 
 // The key the map knows a frame by: its absolute, lexically normal path.

@@ -83,8 +83,9 @@ std::vector<Finding> assess(const ObjectSpec& object, const ObjectObservation& o
   } else {
     in_order = true;
   }
-  // A pose only says something about an object that is there and in an expected state.
-  if (in_order && e && obs.W_T_O && reference) {
+  // A pose only says something about an object that is there and in an expected state; a hinged
+  // object's pose is its opening (a turn about the hinge), which is a state, not a displacement.
+  if (in_order && e && !object.hinge && obs.W_T_O && reference) {
     if (e->position_tolerance) {
       const double d = (obs.W_T_O->translation() - reference->translation()).norm();
       if (d > *e->position_tolerance)
@@ -120,19 +121,21 @@ void AnomalyDetector::set_reference(const std::string& object_id, const Eigen::I
 std::vector<AlertEvent> AnomalyDetector::observe(const ObjectObservation& obs) {
   const ObjectSpec& object = site_.object(obs.object_id);
   ObjectTrack& track = tracks_[obs.object_id];
+  if (obs.expected_W_T_O && !object.hinge) track.reference = *obs.expected_W_T_O;
   const std::vector<Finding> findings = assess(object, obs, track.reference, clock_.minute_of_day(obs.stamp));
   const bool state_in_order = std::none_of(findings.begin(), findings.end(), [](const Finding& f) {
     return f.kind != AnomalyKind::moved && f.kind != AnomalyKind::rotated;
   });
-  if (state_in_order && obs.W_T_O && !track.reference) track.reference = *obs.W_T_O;
+  const bool pose_counts = state_in_order && obs.W_T_O && !object.hinge;
+  if (pose_counts && !track.reference) track.reference = *obs.W_T_O;
   const int confirm = object.expect ? object.expect->confirm : Expectation{}.confirm;
 
   std::vector<AlertEvent> events;
   for (std::size_t i = 0; i < kAnomalyKinds; ++i) {
     const auto kind = static_cast<AnomalyKind>(i);
     const bool pose_kind = kind == AnomalyKind::moved || kind == AnomalyKind::rotated;
-    // Without a pose (or with the object not in order) a pose kind is neither shown nor refuted.
-    if (pose_kind && (!obs.W_T_O || !state_in_order)) continue;
+    // Without a pose (or with the object not in order, or hinged) a pose kind is neither shown nor refuted.
+    if (pose_kind && !pose_counts) continue;
     const auto f = std::find_if(findings.begin(), findings.end(), [&](const Finding& x) { return x.kind == kind; });
     const bool shows = f != findings.end();
     KindTrack& k = track.kinds[i];

@@ -5,6 +5,8 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+
 namespace cbostm {
 
 const char* to_string(PatrolOutcome::Status s) {
@@ -39,6 +41,45 @@ bool PatrolRunner::refresh_templates() {
   if (!store_.refresh(site_)) return false;
   classifier_.emplace(site_, store_);  // recomputes the `auto` thresholds from the new templates
   return true;
+}
+
+std::optional<Eigen::Isometry3d> PatrolRunner::estimate_pose(Classification& c, const ObjectSpec& spec,
+                                                             const Frame& frame, const Eigen::Isometry3d& W_T_S,
+                                                             std::string& why) {
+  why.clear();
+  if (c.rejected) return std::nullopt;  // none of the object's known shapes: nothing to fit a reference to
+  // The reference ObjectPoser takes (the closed leaf for hinged objects, else one of the winning
+  // label, else any), picked here and handed over alone so that its recorded W_T_O is known.
+  const std::vector<const Template*> templates = store_.for_object(spec.id);
+  const std::string& wanted = spec.hinge ? spec.labels.front() : c.best_match;
+  const Template* chosen = nullptr;
+  for (const Template* t : templates)
+    if (!t->reference.empty() && t->label == wanted) {
+      chosen = t;
+      break;
+    }
+  if (!chosen && !spec.hinge)
+    for (const Template* t : templates)
+      if (!t->reference.empty()) {
+        chosen = t;
+        break;
+      }
+  if (!chosen) {
+    if (spec.hinge && std::any_of(templates.begin(), templates.end(), [](const Template* t) { return !t->reference.empty(); }))
+      why = fmt::format("no reference of '{}' (the closed leaf) recorded", wanted);
+    return std::nullopt;
+  }
+  try {
+    auto it = reference_W_T_O_.find(chosen->reference);
+    if (it == reference_W_T_O_.end())  // a reference cloud's VIEWPOINT is the W_T_O it was recorded at
+      it = reference_W_T_O_.emplace(chosen->reference, read_frame(chosen->reference).W_T_S).first;
+    why = poser_.attach(c, spec, {chosen}, frame, W_T_S);
+    if (why.empty()) return it->second;
+  } catch (const Error& e) {
+    why = e.what();
+  }
+  c.pose.reset();
+  return std::nullopt;
 }
 
 PatrolOutcome PatrolRunner::skip(const std::filesystem::path& frame, double stamp, const std::string& reason) {
@@ -104,6 +145,12 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
 
   PatrolOutcome out;
   out.robot = robot;
+  std::vector<std::optional<Eigen::Isometry3d>> expected(results.size());
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    std::string why;
+    expected[i] = estimate_pose(results[i], site_.object(results[i].object_id), frame, W_T_S, why);
+    if (!why.empty()) out.no_pose.push_back(fmt::format("{}: no pose: {}", results[i].object_id, why));
+  }
   try {
     map_.transaction([&] {
       out.events.clear();
@@ -112,7 +159,8 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
       f.stamp = info.stamp;
       f.robot = robot;
       const std::int64_t frame_id = map_.add_frame(f);
-      for (const Classification& c : results) {
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        const Classification& c = results[i];
         const ObjectSpec& spec = site_.object(c.object_id);
         MapObservation o;
         o.frame_id = frame_id;
@@ -137,6 +185,7 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
         seen.label = o.label;
         seen.state = o.state;
         if (c.pose) seen.W_T_O = c.pose->W_T_O;
+        seen.expected_W_T_O = expected[i];
         for (AlertEvent& e : detector_.observe(seen)) {
           (void)map_.apply(e);
           out.events.push_back(std::move(e));

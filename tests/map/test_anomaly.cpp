@@ -34,6 +34,13 @@ const char* kSite = R"(objects:
     area: { center: [0, 6, 1], size: [1, 1, 2] }
     grid: [7, 5, 10]
     labels: [full, empty]
+  - id: gate
+    model: door
+    area: { center: [0, 9, 1], size: [1, 1, 2] }
+    grid: [7, 5, 10]
+    labels: [closed, open]
+    hinge: { point: [0.5, 9, 0], axis: [0, 0, 1] }
+    expect: { state: [closed, open], position_tolerance: 0.10, rotation_tolerance: 10, confirm: 2 }
 )";
 
 // Midnight UTC of 2026-01-05.
@@ -46,7 +53,8 @@ class Anomaly : public ::testing::Test {
   cbostm::Site load() { return cbostm::load_site(dir_.write("site.yaml", kSite)); }
 
   std::vector<AlertEvent> see(const std::string& object, const std::string& label, double stamp,
-                              std::optional<Eigen::Isometry3d> pose = std::nullopt) {
+                              std::optional<Eigen::Isometry3d> pose = std::nullopt,
+                              std::optional<Eigen::Isometry3d> expected = std::nullopt) {
     ObjectObservation o;
     o.id = ++next_id_;
     o.object_id = object;
@@ -55,6 +63,7 @@ class Anomaly : public ::testing::Test {
     o.label = label;
     o.state = site_.object(object).state_of(label);
     o.W_T_O = pose;
+    o.expected_W_T_O = expected;
     return detector_.observe(o);
   }
 
@@ -136,7 +145,7 @@ TEST_F(Anomaly, LocalTimeFromAnExplicitOffset) {
   EXPECT_EQ(utc.minute_of_day(at(23, 59) + 59.9), 23 * 60 + 59);
   // 19:30 UTC is inside 20:00-07:00 in Paris but not in London.
   AnomalyDetector in_paris(site_, paris);
-  ObjectObservation o{1, "door", at(19, 30), "r1", "open_90", "open", std::nullopt};
+  ObjectObservation o{1, "door", at(19, 30), "r1", "open_90", "open", std::nullopt, std::nullopt};
   for (int i = 0; i < 2; ++i) EXPECT_TRUE(in_paris.observe(o).empty());
   EXPECT_EQ(in_paris.observe(o).size(), 1u);
 }
@@ -167,6 +176,29 @@ TEST_F(Anomaly, MovedAndRotatedAgainstTheFirstPoseSeenInOrder) {
   EXPECT_EQ(back[1].type, AlertEvent::Type::cleared);
 }
 
+TEST_F(Anomaly, TheReferencesPoseIsWhereTheObjectBelongs) {
+  // The first pose seen is already off: against the reference's W_T_O it is moved from the start.
+  const Eigen::Isometry3d belongs = cbostm::pose_from_xyz_rpy_deg({1, 2, 0.8}, {0, 0, 0});
+  const Eigen::Isometry3d off = cbostm::pose_from_xyz_rpy_deg({1.25, 2, 0.8}, {0, 0, 0});
+  EXPECT_TRUE(see("ext", "present", at(1), off, belongs).empty());
+  const auto m = see("ext", "present", at(2), off, belongs);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0].kind, AnomalyKind::moved);
+  EXPECT_NE(m[0].detail.find("moved 0.250 m"), std::string::npos) << m[0].detail;
+  ASSERT_TRUE(detector_.track("ext").reference.has_value());
+  EXPECT_TRUE(detector_.track("ext").reference->isApprox(belongs));
+  // Re-recorded where it stands now: the new reference's pose clears it.
+  (void)see("ext", "present", at(3), off, off);
+  EXPECT_EQ(see("ext", "present", at(4), off, off).size(), 1u);
+}
+
+TEST_F(Anomaly, AHingedObjectsPoseIsItsOpeningNotAMove) {
+  const Eigen::Isometry3d closed = cbostm::pose_from_xyz_rpy_deg({0.5, 9, 0}, {0, 0, 0});
+  const Eigen::Isometry3d open = cbostm::pose_from_xyz_rpy_deg({0.5, 9, 0}, {0, 0, 80});
+  for (int h = 1; h < 6; ++h) EXPECT_TRUE(see("gate", h < 2 ? "closed" : "open", at(h), h < 2 ? closed : open, closed).empty());
+  EXPECT_FALSE(detector_.track("gate").reference.has_value());
+}
+
 TEST_F(Anomaly, WithoutExpectationOnlyMissingObstructedAndUnknownAlert) {
   for (int h = 0; h < 5; ++h) EXPECT_TRUE(see("shelf", h % 2 ? "full" : "empty", at(h)).empty());
   (void)see("shelf", "unknown", at(6));
@@ -177,7 +209,7 @@ TEST_F(Anomaly, TracksSurviveARestart) {
   (void)see("ext", "missing", at(1));
   AnomalyDetector restarted(site_, cbostm::LocalClock{0});
   restarted.restore("ext", detector_.track("ext"));
-  ObjectObservation o{99, "ext", at(2), "r2", "missing", "missing", std::nullopt};
+  ObjectObservation o{99, "ext", at(2), "r2", "missing", "missing", std::nullopt, std::nullopt};
   const auto e = restarted.observe(o);
   ASSERT_EQ(e.size(), 1u);
   EXPECT_EQ(e[0].evidence, (std::vector<std::int64_t>{1, 99}));
@@ -185,7 +217,7 @@ TEST_F(Anomaly, TracksSurviveARestart) {
 }
 
 TEST_F(Anomaly, UnknownObjectsAndKindNamesAreErrors) {
-  ObjectObservation o{1, "nope", at(1), "r1", "present", "present", std::nullopt};
+  ObjectObservation o{1, "nope", at(1), "r1", "present", "present", std::nullopt, std::nullopt};
   EXPECT_THROW((void)detector_.observe(o), cbostm::Error);
   EXPECT_EQ(cbostm::anomaly_kind_from_string("unexpected_state"), AnomalyKind::unexpected_state);
   EXPECT_THROW((void)cbostm::anomaly_kind_from_string("gone"), cbostm::Error);
