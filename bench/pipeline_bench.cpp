@@ -2,7 +2,9 @@
 // frame, in one binary and one run, so the ratios are measured on one machine at one time.
 //
 //   read_once          the limit: read every point once (sum of coordinates), nothing else
-//   cbostm_signature   register + crop + voxelise + signature in one pass (count_area_occupancy)
+//   cbostm_signature   register + crop + voxelise + signature in one pass (count_area_occupancy,
+//                      the loop chosen for this CPU; its label names it)
+//   cbostm_signature_scalar  the same with the portable one-point-at-a-time loop
 //   cbostm_classify    the whole classify of one object (SiteClassifier::classify, only = door)
 //   cbostm_classify_6  classify of all six objects of the site from one frame
 //   lazy_rows          an alternative inner loop for the same signature (see below)
@@ -244,15 +246,40 @@ void BM_read_once(benchmark::State& state) {
   frame_counters(state, f);
 }
 
+// The dispatched loop must count exactly what the portable one counts, cell by cell.
+bool check_same_counts(benchmark::State& state, const Fixture& f) {
+  const auto& o = f.object();
+  const auto fast = cbostm::count_area_occupancy(f.frame.points, f.frame.W_T_S, o.area, o.grid);
+  const auto ref = cbostm::count_area_occupancy_scalar(f.frame.points, f.frame.W_T_S, o.area, o.grid);
+  if (fast.counts != ref.counts || fast.points_in_area != ref.points_in_area) {
+    state.SkipWithError((std::string(cbostm::occupancy_kernel()) + " loop counts differ from the scalar loop").c_str());
+    return false;
+  }
+  return true;
+}
+
 void BM_cbostm_signature(benchmark::State& state) {
   const Fixture& f = fixture();
   const auto& o = f.object();
+  if (!check_same_counts(state, f)) return;
   for (auto _ : state) {
     const auto occ = cbostm::count_area_occupancy(f.frame.points, f.frame.W_T_S, o.area, o.grid);
     auto s = cbostm::signature_from_counts(occ.counts, o.min_points);
     benchmark::DoNotOptimize(s);
   }
+  state.SetLabel(cbostm::occupancy_kernel());
   state.counters["occupied"] = static_cast<double>(our_bits(f).count());
+  frame_counters(state, f);
+}
+
+void BM_cbostm_signature_scalar(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const auto& o = f.object();
+  for (auto _ : state) {
+    const auto occ = cbostm::count_area_occupancy_scalar(f.frame.points, f.frame.W_T_S, o.area, o.grid);
+    auto s = cbostm::signature_from_counts(occ.counts, o.min_points);
+    benchmark::DoNotOptimize(s);
+  }
   frame_counters(state, f);
 }
 
@@ -265,6 +292,7 @@ void BM_cbostm_classify(benchmark::State& state) {
     benchmark::DoNotOptimize(label);
   }
   if (label != "closed") return state.SkipWithError(("classified the closed door as " + label).c_str());
+  state.SetLabel(cbostm::occupancy_kernel());
   frame_counters(state, f);
 }
 
@@ -320,6 +348,7 @@ void BM_pcl_classify(benchmark::State& state) {
 
 BENCHMARK(BM_read_once)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_signature)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_signature_scalar)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_lazy_rows_signature)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_classify)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_classify_6)->Unit(benchmark::kMicrosecond);
