@@ -29,7 +29,7 @@ struct PoseObservation {
   double angle_deg = kNoValue;        // estimated opening angle
   double position_m = kNoValue;       // |t_est - t_true| of the nearest symmetric equivalent
   double rotation_deg = kNoValue;     // angle of R_est^-1 R_true, least over the symmetries
-  double angle_error_deg = kNoValue;  // |angle_est - angle_true|
+  double angle_error_deg = kNoValue;  // |angle_est - angle_true| as a turn, in [0, 180]
 };
 
 // Scores `estimate` (nullptr = no pose, `reason` says why) against `truth`. `symmetries` are the

@@ -30,7 +30,11 @@ PoseObservation score_pose(const PoseTruth& truth, const PoseEstimate* estimate,
     o.position_m = e.position_m;
     o.rotation_deg = e.rotation_deg;
   }
-  if (truth.angle_deg && estimate->angle_deg) o.angle_error_deg = std::abs(*estimate->angle_deg - *truth.angle_deg);
+  if (truth.angle_deg && estimate->angle_deg) {
+    // The turn between the two angles: 350 deg apart is 10 deg off.
+    const double d = std::fmod(std::abs(*estimate->angle_deg - *truth.angle_deg), 360.0);
+    o.angle_error_deg = std::min(d, 360.0 - d);
+  }
   return o;
 }
 

@@ -21,10 +21,14 @@ PoseTruth read_pose_truth(const std::filesystem::path& truth_yaml) {
   const yaml::Reader r(truth_yaml);
   if (root.IsNull()) return truth;  // an empty sidecar says nothing
   if (!root.IsMap()) r.fail(root, "truth", "expected a map of keys (object, label, pose, angle, ...)");
-  if (const YAML::Node pose = root["pose"]; pose.IsDefined()) {
-    r.expect_map(pose, "pose", {"xyz", "rpy"});
-    truth.W_T_O = pose_from_xyz_rpy_deg(r.vec3(pose, "xyz"), r.vec3(pose, "rpy"));
-  }
+  auto pose_at = [&](const char* key) -> std::optional<Eigen::Isometry3d> {
+    const YAML::Node pose = root[key];
+    if (!pose.IsDefined()) return std::nullopt;
+    r.expect_map(pose, key, {"xyz", "rpy"});
+    return pose_from_xyz_rpy_deg(r.vec3(pose, "xyz"), r.vec3(pose, "rpy"));
+  };
+  truth.W_T_O = pose_at("pose");
+  truth.W_T_S = pose_at("sensor_pose");
   if (root["angle"].IsDefined()) truth.angle_deg = r.number(root, "angle");
   return truth;
 }

@@ -13,3 +13,7 @@ target_include_directories(test_metrics PRIVATE ${PROJECT_SOURCE_DIR}/tools/cbos
 target_link_libraries(test_metrics PRIVATE GTest::gmock fmt::fmt)
 # The CLI test runs the built binary.
 add_dependencies(test_metrics cboscan)
+# Pose errors: the aggregation and the simulator's references (unit), and synth + eval end to end.
+cbostm_add_test(test_pose_metrics test_pose_metrics.cpp test_eval_pose_cli.cpp)
+target_link_libraries(test_pose_metrics PRIVATE GTest::gmock)
+add_dependencies(test_pose_metrics cboscan)

@@ -35,6 +35,7 @@ struct EvalOptions {
   std::string templates;
   std::string out;
   bool json = false;
+  bool sensor_truth = false;
   unsigned jobs = 0;
 };
 
@@ -180,15 +181,16 @@ void run(const EvalOptions& o) {
       const cbostm::PoseTruth truth = cbostm::read_pose_truth(cbostm::truth_sidecar_of(test[i].file));
       if (!truth.empty()) {
         auto poser = posers.take();
-        const std::string reason = poser->attach(c, obj, by_object.at(obj.id), frame, frame.W_T_S);
+        const Eigen::Isometry3d W_T_S = o.sensor_truth && truth.W_T_S ? *truth.W_T_S : frame.W_T_S;
+        const std::string reason = poser->attach(c, obj, by_object.at(obj.id), frame, W_T_S);
         posers.give(std::move(poser));
         const cbostm::PoseEstimate* est = c.pose ? &*c.pose : nullptr;
-        cbostm::PoseObservation o =
+        cbostm::PoseObservation p =
             cbostm::score_pose(truth, est, reason, est && !est->symmetries.empty() ? est->symmetries : sym->second);
-        o.file = predictions[i].file;
-        o.object = obj.id;
-        o.model = obj.model;
-        pose_of[i] = std::move(o);
+        p.file = predictions[i].file;
+        p.object = obj.id;
+        p.model = obj.model;
+        pose_of[i] = std::move(p);
       }
     }
     const std::lock_guard lock(bar_mutex);
@@ -235,6 +237,9 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--templates", opts->templates, "Use this template store instead of recording from train/");
   cmd->add_option("--out", opts->out, "Write predictions.csv, metrics.json, report.md (+ SVG charts) and templates/ here");
   cmd->add_flag("--json", opts->json, "Print the metrics as JSON");
+  cmd->add_flag("--sensor-truth", opts->sensor_truth,
+                "Estimate poses from the true sensor pose in each frame's truth (sensor_pose) instead of its "
+                "VIEWPOINT, to measure the estimator without the localisation error (classification unchanged)");
   cmd->add_option("--jobs", opts->jobs, "Worker threads (default: all cores)");
   cmd->callback([opts] { run(*opts); });
 }

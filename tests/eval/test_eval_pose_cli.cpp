@@ -1,0 +1,103 @@
+// End to end: `cboscan synth` writes references and hinges, `cboscan eval` estimates the poses of
+// the test frames and reports their errors; wrong wiring or a wrong estimator breaks the bounds.
+#include "eval_test_util.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <regex>
+#include <sys/wait.h>
+
+namespace cbostm {
+namespace {
+
+using evaltest::ScratchDir;
+using evaltest::slurp;
+using ::testing::HasSubstr;
+
+int run(const std::string& args, const ScratchDir& dir) {
+  const std::string cmd = std::string("'") + CBOSTM_CBOSCAN + "' " + args + " >'" + (dir / "stdout.txt").string() +
+                          "' 2>'" + (dir / "stderr.txt").string() + "' </dev/null";
+  const int raw = std::system(cmd.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+// The object "pose_error" of `model` in metrics.json (written by our JsonWriter, no spaces).
+std::string pose_error_of(const std::string& json, const std::string& model) {
+  const std::size_t at = json.find("\"" + model + "\":{\"labels\"");
+  if (at == std::string::npos) return {};
+  const std::size_t pe = json.find("\"pose_error\":", at);
+  const std::size_t next_model = json.find(":{\"labels\"", at + model.size() + 12);
+  if (pe == std::string::npos || (next_model != std::string::npos && pe > next_model)) return {};
+  return json.substr(pe, json.find("}}", pe) + 2 - pe);
+}
+
+double number_after(const std::string& text, const std::string& stat, const std::string& field) {
+  const std::regex re("\"" + stat + "\":\\{\"count\":[0-9]+,\"median\":([^,]+),\"p95\":([^,]+),\"max\":([^}]+)\\}");
+  std::smatch m;
+  if (!std::regex_search(text, m, re)) return std::nan("");
+  const int group = field == "median" ? 1 : field == "p95" ? 2 : 3;
+  const std::string v = m[group].str();
+  return v == "null" ? std::nan("") : std::stod(v);
+}
+
+TEST(EvalPoseCli, SynthDoorAndBoxGetPoseErrors) {
+  ScratchDir dir;
+  const auto data = dir / "data", out = dir / "out", exact = dir / "exact";
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(run("synth --out '" + data.string() + "' --scenes door,box --train 2 --test 4", dir), 0)
+      << slurp(dir / "stderr.txt");
+  EXPECT_TRUE(std::filesystem::exists(data / "references" / "door_101.pcd"));
+  EXPECT_TRUE(std::filesystem::exists(data / "references" / "box_401.pcd"));
+  EXPECT_THAT(slurp(data / "site.yaml"), HasSubstr("hinge: { point: [1.6, 4.16, 0], axis: [0, 0, 1] }"));
+
+  // As cboscan sees the frames: from the pose the robot believes (3 cm / 1.5 deg localisation error).
+  ASSERT_EQ(run("eval '" + data.string() + "' --jobs 2 --out '" + out.string() + "'", dir), 0)
+      << slurp(dir / "stderr.txt");
+  EXPECT_THAT(slurp(dir / "stdout.txt"), HasSubstr("Pose errors per model"));
+  const std::string json = slurp(out / "metrics.json");
+  const std::string door = pose_error_of(json, "door"), box = pose_error_of(json, "box");
+  ASSERT_FALSE(door.empty()) << json;
+  ASSERT_FALSE(box.empty()) << json;
+  EXPECT_THAT(door, HasSubstr("\"frames\":40"));  // 2 doors x 5 labels x 4
+  EXPECT_THAT(box, HasSubstr("\"frames\":4"));
+  const double door_angle = number_after(door, "angle_deg", "median");
+  ASSERT_TRUE(std::isfinite(door_angle)) << door;
+  EXPECT_LT(door_angle, 5.0) << door;  // measured 3.9
+  EXPECT_TRUE(std::isfinite(number_after(box, "rotation_deg", "median"))) << box;
+
+  // With the true sensor pose of each frame the errors are the estimator's own.
+  ASSERT_EQ(run("eval '" + data.string() + "' --jobs 2 --sensor-truth --out '" + exact.string() + "'", dir), 0)
+      << slurp(dir / "stderr.txt");
+  const std::string door_exact = pose_error_of(slurp(exact / "metrics.json"), "door");
+  EXPECT_LT(number_after(door_exact, "angle_deg", "median"), 2.0) << door_exact;  // measured 0.15
+  EXPECT_LT(number_after(door_exact, "angle_deg", "p95"), 5.0) << door_exact;     // measured 0.54
+
+  // Per frame in predictions.csv, which `cboscan metrics` still reads.
+  const std::string csv = slurp(out / "predictions.csv");
+  EXPECT_THAT(csv, HasSubstr("score,pose,pose_reason,fitness,angle_deg,position_error_m,rotation_error_deg,"
+                             "angle_error_deg\n"));
+  EXPECT_THAT(slurp(out / "report.md"), HasSubstr("## Pose errors"));
+  ASSERT_EQ(run("metrics '" + (out / "predictions.csv").string() + "'", dir), 0) << slurp(dir / "stderr.txt");
+  EXPECT_THAT(slurp(dir / "stdout.txt"), HasSubstr("Model door: confusion matrix (40 observations)"));
+
+  // The box's median needs more than 4 frames: about one in seven is fitted with two edges swapped.
+  const auto boxes = dir / "boxes", box_out = dir / "box_out";
+  ASSERT_EQ(run("synth --out '" + boxes.string() + "' --scenes box --train 2 --test 12", dir), 0)
+      << slurp(dir / "stderr.txt");
+  ASSERT_EQ(run("eval '" + boxes.string() + "' --jobs 2 --sensor-truth --out '" + box_out.string() + "'", dir), 0)
+      << slurp(dir / "stderr.txt");
+  const std::string box_exact = pose_error_of(slurp(box_out / "metrics.json"), "box");
+  EXPECT_THAT(box_exact, HasSubstr("\"frames\":12"));
+  EXPECT_LT(number_after(box_exact, "rotation_deg", "median"), 5.0) << box_exact;  // measured 0.32
+  EXPECT_LT(number_after(box_exact, "position_m", "median"), 0.02) << box_exact;   // measured 0.0015
+
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 60.0);
+}
+
+}  // namespace
+}  // namespace cbostm
