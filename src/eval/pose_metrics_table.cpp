@@ -32,8 +32,8 @@ std::string reasons(const ModelPoseMetrics& m) {
 
 Table pose_table(const std::vector<ModelPoseMetrics>& models) {
   Table t;
-  t.header = {"Model", "Frames", "Pose", "No pose (why)", "Position (cm) med / p95 / max",
-              "Rotation (deg) med / p95 / max", "Angle (deg) med / p95 / max"};
+  t.header = {"Model", "Frames", "Pose", "No pose (why)", "Position error (cm) med / p95 / max",
+              "Rotation error (deg) med / p95 / max", "Angle error (deg) med / p95 / max"};
   t.right = {false, true, true, false, true, true, true};
   for (const ModelPoseMetrics& m : models)
     t.rows.push_back({m.model, std::to_string(m.frames), std::to_string(m.with_pose), reasons(m),

@@ -110,7 +110,10 @@ TEST(ComputePoseMetrics, PerModelWithReasons) {
   const std::string table = pose_metrics_table(m);
   EXPECT_THAT(table, HasSubstr("3 (fitness too low: 2, too few points: 1)"));
   // Box: position 1, 2, 3 cm and rotation 1, 2, 3 deg give the same row figures.
-  EXPECT_THAT(table, HasSubstr("2.00 / 2.90 / 3.00              2.00 / 2.90 / 3.00"));
+  const std::string box_row = table.substr(table.find("\nbox"), table.find("\ndoor") - table.find("\nbox"));
+  const std::size_t first = box_row.find("2.00 / 2.90 / 3.00");
+  ASSERT_NE(first, std::string::npos) << table;
+  EXPECT_NE(box_row.find("2.00 / 2.90 / 3.00", first + 1), std::string::npos) << table;
 }
 
 TEST(ReasonKind, TextBeforeTheColon) {
