@@ -84,6 +84,12 @@ TEST(EvalPoseCli, SynthDoorAndBoxGetPoseErrors) {
   ASSERT_EQ(run("metrics '" + (out / "predictions.csv").string() + "'", dir), 0) << slurp(dir / "stderr.txt");
   EXPECT_THAT(slurp(dir / "stdout.txt"), HasSubstr("Model door: confusion matrix (40 observations)"));
 
+  // The templates eval kept name the dataset's references, so a store gives the same pose errors.
+  ASSERT_EQ(run("eval '" + data.string() + "' --jobs 2 --json --templates '" + (out / "templates").string() + "'", dir),
+            0)
+      << slurp(dir / "stderr.txt");
+  EXPECT_EQ(pose_error_of(slurp(dir / "stdout.txt"), "door"), door);
+
   // The box's median needs more than 4 frames: about one in seven is fitted with two edges swapped.
   const auto boxes = dir / "boxes", box_out = dir / "box_out";
   ASSERT_EQ(run("synth --out '" + boxes.string() + "' --scenes box --train 2 --test 12", dir), 0)
