@@ -52,11 +52,12 @@ PatrolSummary write_patrol(const PatrolOptions& o) {
   write_file_atomically(o.out / "site.yaml", site_yaml(world));
   PatrolSummary summary;
 
-  // Templates, recorded before the patrol. Unlike a dataset's train/ split (each label at its nominal
-  // set-up: a door exactly closed, sashes 60-90 deg open), they take the states the patrol will meet,
-  // i.e. each label's whole range (a "closed" door up to 11 deg ajar, a sash open from 25 deg): the
-  // stream draws from that range, and templates of the nominal set-ups alone read a door 7 deg ajar
-  // as open_22.5 and a sash open 30 deg as closed (docs/patrol.md). Still no passers-by.
+  // Templates, recorded before the patrol. A dataset's train/ split takes each label at its nominal
+  // set-up only (a door exactly closed, sashes 60-90 deg open), but the stream draws states from each
+  // label's whole range (a "closed" door up to 11 deg ajar, a sash open from 25 deg), and templates of
+  // the nominal set-ups alone read a door 7 deg ajar as open_22.5 and a sash open 30 deg as closed
+  // (docs/patrol.md). So every other template takes a state from the whole range, the others the
+  // nominal set-up (which also keeps every set-up, e.g. one sash wide open, covered). No passers-by.
   std::size_t counter = 0;
   for (const ObjectSetup& object : world.objects) {
     for (const std::string& label : object.labels) {
@@ -71,7 +72,7 @@ PatrolSummary write_patrol(const PatrolOptions& o) {
         req.split = Split::train;
         req.variant = i / static_cast<int>(world.robots.size());
         std::mt19937_64 state_rng(req.seed);
-        req.state = sample_state(object, label, Split::test, state_rng, req.variant);
+        req.state = sample_state(object, label, i % 2 == 0 ? Split::train : Split::test, state_rng, req.variant);
         req.stamp = o.start_stamp - 3600.0 + 2.0 * static_cast<double>(counter);  // the hour before the patrol
         req.sensor = o.sensor;
         req.clutter_probability = o.clutter_probability;
