@@ -59,7 +59,8 @@ std::string ObjectPoser::attach(Classification& c, const ObjectSpec& object,
   if (!chosen)
     return object.hinge ? fmt::format("no reference of '{}' (the closed leaf) recorded", wanted) : "no reference recorded";
   const PoseResult r =
-      estimator_for(object, *chosen).estimate(crop_to_area(frame.points, W_T_S, object.area), W_T_S.translation());
+      estimator_for(object, *chosen).estimate(crop_to_area(frame.points, W_T_S, object.area), W_T_S.translation(),
+                                              object.area);
   if (!r.ok()) return r.reason;
   c.pose = r.pose;
   return {};

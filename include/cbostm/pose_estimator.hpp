@@ -2,6 +2,7 @@
 // The complete pose of an object (W_T_O: xyz and roll, pitch, yaw) from its cropped points: a
 // coarse search over rotation hypotheses, then robust point-to-plane ICP against the reference.
 // Deterministic: the same input gives the same pose. Method and measurements in docs/pose.md.
+#include <cbostm/area.hpp>
 #include <cbostm/classifier.hpp>
 #include <cbostm/pose_reference.hpp>
 #include <cbostm/site.hpp>
@@ -38,17 +39,18 @@ struct PoseOptions {
   double yaw_step_deg = 30.0;        // spacing of the yaw turns
   std::size_t coarse_points = 96;    // points scored per hypothesis in the coarse search
   int coarse_iterations = 6;         // ICP steps per hypothesis before scoring
-  int keep = 4;                      // best hypotheses refined fully
+  int keep = 6;                      // best hypotheses refined fully (distinct up to the reference's symmetries)
   int iterations = 30;               // ICP steps of the refinement (it stops earlier when converged)
   double max_correspondence = 0.10;  // [m] first refinement step; halves down to `inlier_distance`
   double inlier_distance = 0.03;     // [m] a point within it of the reference counts as explained
   double min_fitness = 0.5;          // below it: "no pose"
   // The floor under the object (world z up) is looked for in the bottom of the crop (see
-  // src/pose/support_plane.hpp). Of the refined poses, those whose lowest point is more than 3 cm off
-  // it rank after those resting on it: the area's floor clearance hides the object's bottom edge,
-  // which otherwise leaves a box's 0.30 and 0.25 m edges interchangeable.
-  bool rests_on_support = true;
-  // The fitness then counts only the points 3 cm or more above the floor.
+  // src/pose/support_plane.hpp). With this on, of the refined poses those whose lowest point is more
+  // than 3 cm off it rank after those resting on it. Off by default: with the view-coverage ranking
+  // it only hurt (the box of docs/pose.md, 150 frames: 4 over 5 deg without it, 27 with it), as
+  // clutter at the bottom of a crop passes for a floor.
+  bool rests_on_support = false;
+  // With this or drop_support_plane on, the fitness counts only the points 3 cm or more above the floor.
   // Also drop the floor's points (and 2.5 cm above it) before fitting. Off: measured worse for the box
   // (27 of 99 frames over 5 deg against 4 of 50), as it cuts the bottom of the object too.
   bool drop_support_plane = false;
@@ -81,8 +83,11 @@ class PoseEstimator {
   // Pass it for solid objects; leave it out for ones built of parts thinner than ~3x the depth noise
   // (chair legs, a 2.5 cm backrest at 3 m), where noise puts points nearer the part's back side.
   // With options.hinge, angle_deg of the estimate is set (0 = the reference's pose).
+  // `crop`: the area the points were cropped to. With a viewpoint and outward normals, poses are also
+  // ranked by how much of what they would show the camera inside the crop was not seen.
   [[nodiscard]] PoseResult estimate(const std::vector<Eigen::Vector3f>& world_points,
-                                    const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt) const;
+                                    const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt,
+                                    const std::optional<AreaBox>& crop = std::nullopt) const;
   [[nodiscard]] const PoseReference& reference() const;
   [[nodiscard]] const PoseOptions& options() const;
 
@@ -94,7 +99,8 @@ class PoseEstimator {
 // One-off: builds a PoseEstimator and runs it (the lookup costs a few ms; reuse one for many frames).
 [[nodiscard]] PoseResult estimate_pose(const std::vector<Eigen::Vector3f>& world_points, const PoseReference& reference,
                                        const PoseOptions& options = {},
-                                       const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt);
+                                       const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt,
+                                       const std::optional<AreaBox>& crop = std::nullopt);
 
 // Opening angle [deg] of a hinged leaf: the turn from W_T_O_closed to W_T_O about hinge.axis
 // (positive about the axis, as in the site file), in (-180, 180]. Any tilt off the axis is ignored.

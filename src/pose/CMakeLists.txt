@@ -8,5 +8,6 @@ target_sources(cbostm PRIVATE
   rotation_hypotheses.cpp
   support_plane.cpp
   surface_lookup.cpp
+  view_coverage.cpp
   voxel_thin.cpp
 )

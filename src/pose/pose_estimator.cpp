@@ -3,6 +3,7 @@
 #include "rotation_hypotheses.hpp"
 #include "support_plane.hpp"
 #include "surface_lookup.hpp"
+#include "view_coverage.hpp"
 #include "voxel_thin.hpp"
 
 #include <cbostm/error.hpp>
@@ -23,8 +24,13 @@ using pose_detail::PreparedReference;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kLookupCell = 0.01;       // [m] nearest-surface grid
 constexpr double kNormalRadius = 0.03;     // [m] for references without normals
-constexpr double kSupportTolerance = 0.03;
-constexpr double kFloorBand = 0.03;  // [m] above the support band's middle, still floor (noise)  // [m] a pose "rests on the floor" within this
+constexpr double kSupportTolerance = 0.03;  // [m] a pose "rests on the floor" within this
+constexpr double kFloorBand = 0.03;         // [m] above the support band's middle, still floor (noise)
+constexpr double kCoverageCell = 0.01;     // [m] observed-point grid of the view-coverage test
+constexpr double kCoverageReach = 0.02;    // [m] a model point this near an observed one was seen
+constexpr double kCoverageMargin = 0.02;   // [m] the crop's edge is left out of the test
+constexpr std::size_t kCoverageStride = 3;
+constexpr double kUnseenWeight = 1.0;                  // per unit of unseen share, against the fit score in [0, 1]
 constexpr double kConvergedMetres = 5e-3;  // still moving more than this after all iterations: not converged
 constexpr double kConvergedRadians = 1.0 * kDeg;
 
@@ -163,18 +169,26 @@ struct PoseEstimator::Impl {
     c.fit = pose_detail::evaluate_fit(prepared, pts, c.O_T_W, options.inlier_distance, vp);
   }
 
-  static bool same_pose(const Candidate& a, const Candidate& b) {
-    const Eigen::Isometry3d D = a.O_T_W * b.O_T_W.inverse();
-    return D.translation().norm() < 0.02 && Eigen::AngleAxisd(D.linear()).angle() < 3.0 * kDeg;
+  // Equal up to one of the reference's symmetries: the same pose, no second opinion.
+  bool same_pose(const Candidate& a, const Candidate& b) const {
+    auto close = [](const Eigen::Isometry3d& D) {
+      return D.translation().norm() < 0.02 && Eigen::AngleAxisd(D.linear()).angle() < 3.0 * kDeg;
+    };
+    const Eigen::Isometry3d W_T_Ob = b.O_T_W.inverse();
+    if (close(a.O_T_W * W_T_Ob)) return true;
+    if (options.hinge) return false;
+    for (const Eigen::Isometry3d& S : reference.symmetries)
+      if (close(a.O_T_W * W_T_Ob * S)) return true;
+    return false;
   }
 
   PoseResult estimate(const std::vector<Eigen::Vector3f>& world_points,
-                      const std::optional<Eigen::Vector3d>& viewpoint) const {
+                      const std::optional<Eigen::Vector3d>& viewpoint, const std::optional<AreaBox>& crop) const {
     PoseResult result;
     const pose_detail::Viewpoint vp = viewpoint ? &*viewpoint : nullptr;
     std::vector<Eigen::Vector3d> pts = pose_detail::voxel_thin(world_points, options.voxel);
     std::optional<double> support_z;
-    if (options.drop_support_plane || options.rests_on_support)
+    if (!options.hinge)
       support_z = pose_detail::find_support_plane(pts, diameter, options.drop_support_plane, result.support_points);
     if (pts.size() > options.max_points) pts = strided(pts, options.max_points);
     result.points = pts.size();
@@ -209,9 +223,18 @@ struct PoseEstimator::Impl {
         kept.push_back(c);
     }
     for (Candidate& c : kept) refine(pts, c, vp);
+    // What each refined pose would show the camera and was not seen: it tells a box from the same
+    // box lying on another face, which fits the seen points almost as well (src/pose/view_coverage.hpp).
+    std::optional<pose_detail::ObservedCells> observed;
+    if (vp && prepared.outward && !options.hinge) observed.emplace(pts, kCoverageCell, kCoverageReach);
+    auto unseen = [&](const Candidate& c) {
+      return observed ? kUnseenWeight * pose_detail::unseen_share(prepared, c.O_T_W.inverse(), *viewpoint, *observed,
+                                                                 crop, kCoverageMargin, kCoverageStride)
+                      : 0.0;
+    };
     std::vector<double> rank(kept.size());
     for (std::size_t i = 0; i < kept.size(); ++i) {
-      rank[i] = kept[i].fit.score;
+      rank[i] = kept[i].fit.score + unseen(kept[i]);
       if (support_z && options.rests_on_support && !options.hinge) {
         const Eigen::Isometry3d W_T_O = kept[i].O_T_W.inverse();
         double lowest = std::numeric_limits<double>::infinity();
@@ -270,15 +293,17 @@ PoseEstimator::PoseEstimator(PoseEstimator&&) noexcept = default;
 PoseEstimator& PoseEstimator::operator=(PoseEstimator&&) noexcept = default;
 
 PoseResult PoseEstimator::estimate(const std::vector<Eigen::Vector3f>& world_points,
-                                   const std::optional<Eigen::Vector3d>& viewpoint) const {
-  return impl_->estimate(world_points, viewpoint);
+                                   const std::optional<Eigen::Vector3d>& viewpoint,
+                                   const std::optional<AreaBox>& crop) const {
+  return impl_->estimate(world_points, viewpoint, crop);
 }
 const PoseReference& PoseEstimator::reference() const { return impl_->reference; }
 const PoseOptions& PoseEstimator::options() const { return impl_->options; }
 
 PoseResult estimate_pose(const std::vector<Eigen::Vector3f>& world_points, const PoseReference& reference,
-                         const PoseOptions& options, const std::optional<Eigen::Vector3d>& viewpoint) {
-  return PoseEstimator(reference, options).estimate(world_points, viewpoint);
+                         const PoseOptions& options, const std::optional<Eigen::Vector3d>& viewpoint,
+                         const std::optional<AreaBox>& crop) {
+  return PoseEstimator(reference, options).estimate(world_points, viewpoint, crop);
 }
 
 }  // namespace cbostm

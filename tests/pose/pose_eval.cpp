@@ -2,7 +2,7 @@
 // yaw (upright, leaning, lying), doors at random angles 0-90 deg, default Astra sensor model.
 //
 //   pose_eval [--frames N] [--seed S] [--localisation sensor|believed] [--door hinge|free] [--chair yaw|full]
-//             [--only box|chair|door] [--no-viewpoint] [--drop-floor] [--no-rest] [--verbose]
+//             [--only box|chair|door] [--no-viewpoint] [--drop-floor] [--rest] [--verbose]
 //
 // --no-viewpoint: the box too without the back-face test (chair and door never use it).
 // `sensor` crops with the true sensor pose, so the errors are the estimator's own; `believed` uses the
@@ -31,6 +31,7 @@ using namespace cbostm;
 
 struct Stats {
   std::vector<double> position, rotation, angle, ms;
+  std::vector<double> position_in_sensor, rotation_in_sensor;  // of S_T_O: blind to the localisation error
   std::size_t frames = 0, no_pose = 0;
   std::map<std::string, int> reasons;
 };
@@ -44,7 +45,7 @@ double percentile(std::vector<double> v, double p) {
 
 void print_row(const char* what, const std::vector<double>& v, double scale, const char* unit) {
   if (v.empty()) return;
-  std::printf("    %-9s median %7.2f  p95 %7.2f  max %7.2f %s\n", what, scale * percentile(v, 50), scale * percentile(v, 95),
+  std::printf("    %-10s median %7.2f  p95 %7.2f  max %7.2f %s\n", what, scale * percentile(v, 50), scale * percentile(v, 95),
               scale * percentile(v, 100), unit);
 }
 
@@ -55,6 +56,10 @@ void print(const std::string& name, const Stats& s) {
   print_row("position", s.position, 100.0, "cm");
   print_row("rotation", s.rotation, 1.0, "deg");
   print_row("angle", s.angle, 1.0, "deg");
+  if (!s.position_in_sensor.empty() && s.position_in_sensor != s.position) {
+    print_row("S position", s.position_in_sensor, 100.0, "cm");
+    print_row("S rotation", s.rotation_in_sensor, 1.0, "deg");
+  }
   print_row("time", s.ms, 1.0, "ms");
 }
 
@@ -72,7 +77,7 @@ int main(int argc, char** argv) {
   bool chair_full = false;
   bool use_viewpoint = true;
   bool drop_floor = false;
-  bool rests = true;
+  bool rests = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -84,11 +89,11 @@ int main(int argc, char** argv) {
     else if (a == "--verbose") verbose = true;
     else if (a == "--no-viewpoint") use_viewpoint = false;
     else if (a == "--drop-floor") drop_floor = true;
-    else if (a == "--no-rest") rests = false;
+    else if (a == "--rest") rests = true;
     else if (a == "--chair" && has_value) chair_full = std::strcmp(argv[++i], "full") == 0;
     else {
       std::fprintf(stderr, "usage: pose_eval [--frames N] [--seed S] [--localisation sensor|believed] "
-                           "[--door hinge|free] [--chair yaw|full] [--only box|chair|door] [--no-viewpoint] [--drop-floor] [--no-rest] [--verbose]\n");
+                           "[--door hinge|free] [--chair yaw|full] [--only box|chair|door] [--no-viewpoint] [--drop-floor] [--rest] [--verbose]\n");
       return 2;
     }
   }
@@ -115,7 +120,8 @@ int main(int argc, char** argv) {
     const PoseResult r =
         estimator.estimate(crop, use_viewpoint && object.model == synth::Model::box
                                      ? std::optional<Eigen::Vector3d>(W_T_S.translation())
-                                     : std::nullopt);
+                                     : std::nullopt,
+                         object.area);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     Stats& s = stats[key];
     ++s.frames;
@@ -143,6 +149,10 @@ int main(int argc, char** argv) {
     }
     s.position.push_back(e.position_m);
     s.rotation.push_back(e.rotation_deg);
+    // The same in the sensor frame: the estimate through the pose the crop used, the truth through the true one.
+    const PoseError es = pose_error(W_T_S.inverse() * r.pose->W_T_O, f.truth.sensor_pose.inverse() * *f.truth.state.W_T_O, sym);
+    s.position_in_sensor.push_back(es.position_m);
+    s.rotation_in_sensor.push_back(es.rotation_deg);
     if (hinge) {
       const double a = r.pose->angle_deg ? *r.pose->angle_deg : hinge_angle_deg(r.pose->W_T_O, W_T_O_closed, *hinge);
       s.angle.push_back(std::abs(a - f.truth.state.angle_deg));
