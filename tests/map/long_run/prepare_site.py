@@ -5,7 +5,7 @@ Doors: every open_* label is the state `open`; door_101 must be closed at night 
 other doors always. Windows must be closed, extinguishers present.
 
 confirm: 3 everywhere. On these 320x240 frames an object is seen in the wrong state in 7 % (doors)
-to 16 % (window, extinguisher) of the frames (docs/patrol.md). With such a rate p a run of `confirm`
+to 14-16 % (window, extinguisher) of the frames (docs/patrol.md). With such a rate p a run of `confirm`
 wrong frames, which raises a false alarm or clears a true one early, comes about once in 1/p^confirm
 observations: once in 40 (p = 16 %) with confirm: 2, once in 240 with confirm: 3. A change is then
 reported at the third visit of its object (about 32 minutes after it was first seen), well inside
