@@ -48,8 +48,9 @@ std::optional<Eigen::Isometry3d> PatrolRunner::estimate_pose(Classification& c, 
                                                              std::string& why) {
   why.clear();
   if (c.rejected) return std::nullopt;  // none of the object's known shapes: nothing to fit a reference to
-  // The reference ObjectPoser takes (the closed leaf for hinged objects, else one of the winning
-  // label, else any), picked here and handed over alone so that its recorded W_T_O is known.
+  // The reference: the closed leaf for hinged objects, else one of the winning label, else one of a
+  // label with the same state (not any, as ObjectPoser would: a missing extinguisher's wall fits the
+  // present one's reference well enough to give a pose). Handed over alone, so its W_T_O is known.
   const std::vector<const Template*> templates = store_.for_object(spec.id);
   const std::string& wanted = spec.hinge ? spec.labels.front() : c.best_match;
   const Template* chosen = nullptr;
@@ -60,7 +61,7 @@ std::optional<Eigen::Isometry3d> PatrolRunner::estimate_pose(Classification& c, 
     }
   if (!chosen && !spec.hinge)
     for (const Template* t : templates)
-      if (!t->reference.empty()) {
+      if (!t->reference.empty() && spec.state_of(t->label) == spec.state_of(wanted)) {
         chosen = t;
         break;
       }

@@ -100,7 +100,8 @@ TEST(PatrolPose, MovedAndRotatedAreRaisedOnceAndClearedOnceWhenTheObjectIsBack) 
   // Raised at the second frame away (after confirm: 2), cleared at the second frame back; the single
   // frame back (5) and the single frame away (6) in between change nothing.
   for (std::size_t i = 0; i < events.size(); ++i) {
-    if (i != 3 && i != 8) EXPECT_TRUE(events[i].empty()) << "frame " << i << ": " << events[i].size() << " events";
+    if (i == 3 || i == 8) continue;
+    EXPECT_TRUE(events[i].empty()) << "frame " << i << ": " << events[i].size() << " events";
   }
   ASSERT_EQ(events[3].size(), 2u);
   EXPECT_EQ(events[3][0].type, AlertEvent::Type::raised);
@@ -128,6 +129,20 @@ TEST(PatrolPose, MovedAndRotatedAreRaisedOnceAndClearedOnceWhenTheObjectIsBack) 
   const auto alerts = map.alerts();
   ASSERT_EQ(alerts.size(), 2u);
   for (const auto& a : alerts) EXPECT_TRUE(a.cleared.has_value()) << a.kind;
+  // Gone: no reference of a label with its state, so no pose (and no complaint about it).
+  const auto gone = dir / "frames/r1_gone.pcd";
+  cbostm::write_pcd(gone, stop_frame(false, kHome, 0.0, 99));
+  cbostm::PatrolFrameInfo info;
+  info.path = gone;
+  info.stamp = kStart + 600.0 * static_cast<double>(away.size());
+  const cbostm::PatrolOutcome out = runner.process(info);
+  ASSERT_EQ(out.status, cbostm::PatrolOutcome::Status::processed) << out.reason;
+  EXPECT_TRUE(out.no_pose.empty());
+  const auto last = map.history("cabinet_1", 1);
+  ASSERT_EQ(last.size(), 1u);
+  EXPECT_EQ(last[0].label, "missing");
+  EXPECT_FALSE(last[0].pose.has_value());
+
   const auto track = runner.detector().track("cabinet_1");
   ASSERT_TRUE(track.reference.has_value());
   EXPECT_LT((track.reference->translation() - spec.area.W_T_A().translation()).norm(), 1e-6);
