@@ -4,6 +4,7 @@
 #include <cbostm/io.hpp>
 #include <cbostm/occupancy.hpp>
 #include <cbostm/pose_estimator.hpp>
+#include <cbostm/pose_metrics.hpp>
 #include <cbostm/pose_reference.hpp>
 
 #include <fmt/core.h>
@@ -22,6 +23,20 @@ void write_reference_cloud(const std::filesystem::path& path, const std::vector<
   write_pcd(path, f, PcdEncoding::binary);
 }
 
+void write_reference_model(const std::filesystem::path& path, const Frame& model_in_O, const Eigen::Isometry3d& W_T_O) {
+  Frame f;
+  f.points.reserve(model_in_O.points.size());
+  for (const auto& p : model_in_O.points)
+    if (p.allFinite()) f.points.push_back(p);
+  if (f.points.size() < 10)
+    throw Error(fmt::format("{}: {} valid points; a reference model needs at least 10", model_in_O.source,
+                            f.points.size()));
+  f.width = static_cast<std::uint32_t>(f.points.size());
+  f.height = 1;
+  f.W_T_S = W_T_O;
+  write_pcd(path, f, PcdEncoding::binary);
+}
+
 ObjectPoser::ObjectPoser() = default;
 ObjectPoser::~ObjectPoser() = default;
 
@@ -29,13 +44,23 @@ const PoseEstimator& ObjectPoser::estimator_for(const ObjectSpec& object, const 
   const std::string key = object.id + "|" + t.reference.string();
   auto it = estimators_.find(key);
   if (it != estimators_.end()) return *it->second;
-  const Frame ref = read_frame(t.reference);  // points in O, VIEWPOINT = W_T_O
+  const Frame cloud = read_frame(t.reference);  // points in O, VIEWPOINT = W_T_O
+  PoseReference ref = reference_from_cloud(cloud, cloud.W_T_S);
+  // A model of the whole object may be symmetric (a box); then the reported pose is the equivalent
+  // nearest the reference's, and hypotheses that differ only by a symmetry are not searched twice.
+  ref.symmetries = model_symmetries(ref.points);
   PoseOptions options;
+  switch (object.pose.search) {
+    case PoseSpec::Search::full: options.search = RotationSearch::full; break;
+    case PoseSpec::Search::yaw: options.search = RotationSearch::yaw; break;
+    case PoseSpec::Search::nearby: options.search = RotationSearch::nearby; break;
+  }
   if (object.hinge) {
     options.hinge = HingeConstraint{*object.hinge};
     options.min_fitness = 0.25;  // the area also holds the frame, which the leaf does not explain
   }
-  auto est = std::make_unique<PoseEstimator>(reference_from_cloud(ref, ref.W_T_S), options);
+  if (object.pose.min_fitness) options.min_fitness = *object.pose.min_fitness;
+  auto est = std::make_unique<PoseEstimator>(std::move(ref), options);
   return *estimators_.emplace(key, std::move(est)).first->second;
 }
 
@@ -58,9 +83,10 @@ std::string ObjectPoser::attach(Classification& c, const ObjectSpec& object,
       }
   if (!chosen)
     return object.hinge ? fmt::format("no reference of '{}' (the closed leaf) recorded", wanted) : "no reference recorded";
+  const std::optional<Eigen::Vector3d> viewpoint =
+      object.pose.viewpoint ? std::optional<Eigen::Vector3d>(W_T_S.translation()) : std::nullopt;
   const PoseResult r =
-      estimator_for(object, *chosen).estimate(crop_to_area(frame.points, W_T_S, object.area), W_T_S.translation(),
-                                              object.area);
+      estimator_for(object, *chosen).estimate(crop_to_area(frame.points, W_T_S, object.area), viewpoint, object.area);
   if (!r.ok()) return r.reason;
   c.pose = r.pose;
   return {};

@@ -107,9 +107,28 @@ Expectation parse_expect(const yaml::Reader& r, const YAML::Node& node, const Ob
   return e;
 }
 
+PoseSpec parse_pose(const yaml::Reader& r, const YAML::Node& node) {
+  r.expect_map(node, "pose", {"search", "viewpoint", "min_fitness"});
+  PoseSpec p;
+  if (node["search"].IsDefined()) {
+    const std::string s = r.string(node, "search");
+    if (s == "full") p.search = PoseSpec::Search::full;
+    else if (s == "yaw") p.search = PoseSpec::Search::yaw;
+    else if (s == "nearby") p.search = PoseSpec::Search::nearby;
+    else r.fail(node["search"], "pose.search", fmt::format("'{}' is not full, yaw or nearby", s));
+  }
+  if (node["viewpoint"].IsDefined()) p.viewpoint = r.boolean(node, "viewpoint");
+  if (node["min_fitness"].IsDefined()) {
+    p.min_fitness = r.number(node, "min_fitness");
+    if (*p.min_fitness < 0.0 || *p.min_fitness > 1.0)
+      r.fail(node["min_fitness"], "pose.min_fitness", fmt::format("{} is outside [0, 1]", *p.min_fitness));
+  }
+  return p;
+}
+
 ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
   r.expect_map(node, "object", {"id", "model", "area", "grid", "labels", "min_points", "min_area_points",
-                                "reject_below", "on_reject", "score", "states", "expect", "hinge"});
+                                "reject_below", "on_reject", "score", "states", "expect", "hinge", "pose"});
   ObjectSpec o;
   o.line = r.line(node);
   o.id = r.string(node, "id");
@@ -178,6 +197,7 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
     hinge.axis.normalize();
     o.hinge = hinge;
   }
+  if (const YAML::Node p = node["pose"]; p.IsDefined()) o.pose = parse_pose(r, p);
   return o;
 }
 

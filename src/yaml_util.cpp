@@ -81,6 +81,13 @@ std::string Reader::string(const YAML::Node& map, std::string_view key) const {
 double Reader::number(const YAML::Node& map, std::string_view key) const { return as_number(required(map, key), key); }
 long Reader::integer(const YAML::Node& map, std::string_view key) const { return as_integer(required(map, key), key); }
 
+bool Reader::boolean(const YAML::Node& map, std::string_view key) const {
+  const YAML::Node n = required(map, key);
+  if (n.IsScalar() && n.Scalar() == "true") return true;
+  if (n.IsScalar() && n.Scalar() == "false") return false;
+  fail(n, key, fmt::format("expected true or false, found '{}'", n.IsScalar() ? n.Scalar() : std::string("a list or map")));
+}
+
 Eigen::Vector3d Reader::vec3(const YAML::Node& map, std::string_view key) const {
   const YAML::Node n = required(map, key);
   if (!n.IsSequence() || n.size() != 3) fail(n, key, "expected a list of 3 numbers, e.g. [1.0, 2.0, 0.5]");

@@ -30,6 +30,7 @@ class Reader {
   [[nodiscard]] std::string string(const YAML::Node& map, std::string_view key) const;
   [[nodiscard]] double number(const YAML::Node& map, std::string_view key) const;
   [[nodiscard]] long integer(const YAML::Node& map, std::string_view key) const;
+  [[nodiscard]] bool boolean(const YAML::Node& map, std::string_view key) const;  // true or false only
   [[nodiscard]] Eigen::Vector3d vec3(const YAML::Node& map, std::string_view key) const;
   [[nodiscard]] std::vector<std::string> strings(const YAML::Node& map, std::string_view key) const;
 

@@ -56,6 +56,16 @@ struct Hinge {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit direction, world frame; opening is positive about it
 };
 
+// How an object's pose is searched for (site file key `pose`); see docs/pose.md.
+struct PoseSpec {
+  enum class Search { full, yaw, nearby };
+  Search search = Search::full;  // full: any orientation; yaw: upright objects; nearby: small changes only
+  // Use where the sensor was to rule out poses that show it the back of a surface. Off for objects
+  // built of parts thinner than ~3x the depth noise (chair legs), whose points scatter behind them.
+  bool viewpoint = true;
+  std::optional<double> min_fitness;  // below it "no pose"; default 0.5, 0.25 for hinged objects
+};
+
 struct ObjectSpec {
   std::string id;
   std::string model;  // metrics are aggregated per model
@@ -72,6 +82,7 @@ struct ObjectSpec {
   std::map<std::string, std::string> states;
   std::optional<Expectation> expect;
   std::optional<Hinge> hinge;
+  PoseSpec pose;
   int line = 0;  // where the object starts in the site file, for messages
 
   [[nodiscard]] bool has_label(const std::string& label) const;

@@ -54,6 +54,8 @@ std::string site_yaml(const World& world) {
     y += fmt::format("    grid: [{}, {}, {}]\n", o.grid.nx, o.grid.ny, o.grid.nz);
     y += fmt::format("    labels: {}\n", list(o.labels));
     if (o.model == Model::extinguisher) y += "    reject_below: auto\n    on_reject: obstructed\n";
+    // An upright chair turns about z; its legs and backrest are thinner than the noise spreads their points.
+    if (o.model == Model::chair) y += "    pose: { search: yaw, viewpoint: false }\n";
   }
   return y;
 }

@@ -199,3 +199,35 @@ TEST(Site, ExpectationsAndStates) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Site, PoseSearchOptions) {
+  TempDir dir;
+  const std::string with_pose = replaced(kValidSite, "    score: jaccard\n",
+                                         "    score: jaccard\n    pose: { search: yaw, viewpoint: false, min_fitness: 0.4 }\n");
+  const cbostm::Site site = cbostm::load_site(dir.write("site.yaml", with_pose));
+  const auto& ext = site.object("ext_1");
+  EXPECT_EQ(ext.pose.search, cbostm::PoseSpec::Search::yaw);
+  EXPECT_FALSE(ext.pose.viewpoint);
+  ASSERT_TRUE(ext.pose.min_fitness.has_value());
+  EXPECT_DOUBLE_EQ(*ext.pose.min_fitness, 0.4);
+  const auto& door = site.object("door_101");  // absent: the defaults
+  EXPECT_EQ(door.pose.search, cbostm::PoseSpec::Search::full);
+  EXPECT_TRUE(door.pose.viewpoint);
+  EXPECT_FALSE(door.pose.min_fitness.has_value());
+
+  for (const auto& [bad, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"pose: { search: spiral }", ":21: pose.search: 'spiral' is not full, yaw or nearby"},
+           {"pose: { viewpoint: no }", ":21: viewpoint: expected true or false, found 'no'"},
+           {"pose: { min_fitness: 1.5 }", ":21: pose.min_fitness: 1.5 is outside [0, 1]"},
+       }) {
+    const std::string msg = load_error(replaced(kValidSite, "    score: jaccard\n", "    score: jaccard\n    " + bad + "\n"));
+    EXPECT_NE(msg.find(expect), std::string::npos) << "expected '" << expect << "' in: " << msg;
+  }
+  EXPECT_NE(load_error(replaced(kValidSite, "    score: jaccard\n", "    score: jaccard\n    pose: { serch: yaw }\n"))
+                .find("serch: unknown key"),
+            std::string::npos);
+}
+
+}  // namespace

@@ -14,6 +14,6 @@ target_link_libraries(test_metrics PRIVATE GTest::gmock fmt::fmt)
 # The CLI test runs the built binary.
 add_dependencies(test_metrics cboscan)
 # Pose errors: the aggregation and the simulator's references (unit), and synth + eval end to end.
-cbostm_add_test(test_pose_metrics test_pose_metrics.cpp test_eval_pose_cli.cpp)
+cbostm_add_test(test_pose_metrics test_pose_metrics.cpp test_eval_pose_cli.cpp test_record_model_cli.cpp)
 target_link_libraries(test_pose_metrics PRIVATE GTest::gmock)
 add_dependencies(test_pose_metrics cboscan)

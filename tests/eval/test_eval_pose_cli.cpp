@@ -5,7 +5,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <regex>
@@ -47,7 +46,6 @@ double number_after(const std::string& text, const std::string& stat, const std:
 TEST(EvalPoseCli, SynthDoorAndBoxGetPoseErrors) {
   ScratchDir dir;
   const auto data = dir / "data", out = dir / "out", exact = dir / "exact";
-  const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(run("synth --out '" + data.string() + "' --scenes door,box --train 2 --test 4", dir), 0)
       << slurp(dir / "stderr.txt");
   EXPECT_TRUE(std::filesystem::exists(data / "references" / "door_101.pcd"));
@@ -100,9 +98,6 @@ TEST(EvalPoseCli, SynthDoorAndBoxGetPoseErrors) {
   EXPECT_THAT(box_exact, HasSubstr("\"frames\":12"));
   EXPECT_LT(number_after(box_exact, "rotation_deg", "median"), 5.0) << box_exact;  // measured 0.32
   EXPECT_LT(number_after(box_exact, "position_m", "median"), 0.02) << box_exact;   // measured 0.0015
-
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 60.0);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <fmt/core.h>
 
 #include <memory>
+#include <optional>
 
 namespace cboscan {
 namespace {
@@ -23,6 +24,7 @@ struct RecordOptions {
   std::string label;
   std::string templates;
   bool reference = false;
+  std::string reference_model;
   std::vector<double> reference_pose;
   SensorPoseOptions pose;
 };
@@ -35,13 +37,16 @@ void run(const RecordOptions& o) {
   std::vector<cbostm::Template> recorded;
   std::vector<std::vector<Eigen::Vector3f>> references;
   const std::string now = utc_now_iso8601();
-  // The reference's object frame O: as given, or the area's own frame (an unmoved object then
-  // reports the area's pose).
+  std::optional<cbostm::Frame> model;
+  if (!o.reference_model.empty()) model = cbostm::read_frame(o.reference_model);  // before any write
+  // The reference's object frame O: as given; else a model's own VIEWPOINT (where its O stands);
+  // else the area's frame (an unmoved object then reports the area's pose).
   const Eigen::Isometry3d W_T_O =
-      o.reference_pose.empty()
-          ? object.area.W_T_A()
-          : cbostm::pose_from_xyz_rpy_deg({o.reference_pose[0], o.reference_pose[1], o.reference_pose[2]},
-                                          {o.reference_pose[3], o.reference_pose[4], o.reference_pose[5]});
+      !o.reference_pose.empty()
+          ? cbostm::pose_from_xyz_rpy_deg({o.reference_pose[0], o.reference_pose[1], o.reference_pose[2]},
+                                          {o.reference_pose[3], o.reference_pose[4], o.reference_pose[5]})
+      : model && !model->W_T_S.isApprox(Eigen::Isometry3d::Identity()) ? model->W_T_S
+                                                                       : object.area.W_T_A();
   for (const auto& path : expand_frame_paths(o.files)) {
     const cbostm::Frame frame = cbostm::read_frame(path);
     const Eigen::Isometry3d W_T_S = o.pose.W_T_S(site, frame);
@@ -56,12 +61,19 @@ void run(const RecordOptions& o) {
       fmt::print(stderr, "cboscan: warning: {}: only {} points in the area of {} (min_area_points {})\n",
                  path.string(), recorded.back().points, object.id, object.min_area_points);
   }
+  std::filesystem::path model_copy;  // one copy of the model, named by every template of this run
   for (std::size_t i = 0; i < recorded.size(); ++i) {
     cbostm::Template& t = recorded[i];
     const auto file = store.path_for(t);
     if (o.reference) {  // the cloud first, so a template never names a missing file
       t.reference = std::filesystem::path(file).replace_extension(".reference.pcd");
       cbostm::write_reference_cloud(t.reference, references[i], W_T_O);
+    } else if (model) {
+      if (model_copy.empty()) {
+        model_copy = std::filesystem::path(file).replace_extension(".model.pcd");
+        cbostm::write_reference_model(model_copy, *model, W_T_O);
+      }
+      t.reference = model_copy;
     }
     cbostm::write_template_file(file, t);
     fmt::print("recorded {} {} from {}: {} of {} cells occupied, {} points -> {}\n", t.object_id, t.label, t.source,
@@ -81,8 +93,15 @@ void add_record_command(CLI::App& app) {
   cmd->add_option("--templates", opts->templates, "Template store directory (default: templates/ beside the site file)");
   cmd->add_flag("--reference", opts->reference,
                  "Also keep the area's points as a reference cloud for pose estimation (beside the template)");
+  cmd->add_option("--reference-model", opts->reference_model,
+                  "Use this model of the object (.pcd/.ply, points in its own frame O, outward normals if any) as the "
+                  "reference for pose estimation, placed by --reference-pose or else by the file's own VIEWPOINT")
+      ->check(CLI::ExistingFile)
+      ->excludes("--reference");
   cmd->add_option("--reference-pose", opts->reference_pose,
-                  "World pose of the object frame in the reference, x,y,z,roll,pitch,yaw (m, deg); default: the area's frame")
+                  "World pose of the object frame in the reference, x,y,z,roll,pitch,yaw (m, deg); default: a model's VIEWPOINT, "
+                  "else the area's frame. "
+                  "For a hinged object: the closed leaf")
       ->delimiter(',')
       ->expected(6);
   opts->pose.add_to(*cmd);
