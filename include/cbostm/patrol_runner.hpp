@@ -1,9 +1,11 @@
 #pragma once
-// The patrol loop for one frame: classify every object in view, estimate its state and, where one of
-// its templates keeps a reference cloud, its pose (ObjectPoser), feed the anomaly detector, and commit the frame, its observations, the alerts and the detector's tracks to the
-// semantic map in one transaction. A frame the map already holds is skipped, so a patrol restarted
-// on the same inputs after a crash counts nothing twice. Memory does not grow with the run: the
-// only state kept is one track per object. Used by `cboscan patrol` (docs/patrol.md).
+// The patrol loop for one frame: classify every object in view, estimate its state and, where one
+// of its templates keeps a reference cloud, its pose (ObjectPoser), feed the anomaly detector, and
+// commit the frame, its observations, the alerts and the detector's tracks to the semantic map in
+// one transaction. A frame the map already holds is skipped, so a patrol restarted on the same
+// inputs after a crash counts nothing twice. Memory does not grow with the run: the only state kept
+// is one track per object (and one pose estimator per reference file). Used by `cboscan patrol`
+// (docs/patrol.md).
 #include <cbostm/anomaly.hpp>
 #include <cbostm/classifier.hpp>
 #include <cbostm/object_pose.hpp>

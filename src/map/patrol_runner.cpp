@@ -66,7 +66,8 @@ std::optional<Eigen::Isometry3d> PatrolRunner::estimate_pose(Classification& c, 
         break;
       }
   if (!chosen) {
-    if (spec.hinge && std::any_of(templates.begin(), templates.end(), [](const Template* t) { return !t->reference.empty(); }))
+    const auto has_reference = [](const Template* t) { return !t->reference.empty(); };
+    if (spec.hinge && std::any_of(templates.begin(), templates.end(), has_reference))
       why = fmt::format("no reference of '{}' (the closed leaf) recorded", wanted);
     return std::nullopt;
   }
