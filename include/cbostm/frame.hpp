@@ -12,6 +12,9 @@ struct Frame {
   // Points in the sensor frame S, row-major when organised (height > 1); NaN where the sensor
   // had no return. Kept as floats: that is what depth cameras deliver and what PCD stores.
   std::vector<Eigen::Vector3f> points;
+  // Normals are in the frame of the points, as the file stores them (not renormalised; a normal
+  // with a non-finite component reads as NaN in all three).
+  std::vector<Eigen::Vector3f> normals;  // empty = none; else one unit normal per point (PCD normal_x/y/z, PLY nx/ny/nz)
   std::uint32_t width = 0;
   std::uint32_t height = 1;
   // Pose of the sensor in the world: p_W = W_T_S * p_S. From the PCD VIEWPOINT; identity means the

@@ -4,6 +4,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -63,6 +64,16 @@ void xyz_from_cloud(const pcl::PCLPointCloud2& cloud, Frame& frame, const std::s
                             cloud.point_step));
   }
   fill_xyz(c, n, frame.points);
+  // Normals only as a complete set, as in the PCD header check. PCL's PLY reader has already
+  // renamed a PLY file's nx/ny/nz to normal_x/y/z.
+  const auto has = [&](const char* field) {
+    return std::any_of(cloud.fields.begin(), cloud.fields.end(), [&](const auto& f) { return f.name == field; });
+  };
+  if (has("normal_x") && has("normal_y") && has("normal_z")) {
+    fill_xyz({find_column(cloud, "normal_x", name), find_column(cloud, "normal_y", name),
+              find_column(cloud, "normal_z", name)},
+             n, frame.normals);
+  }
   frame.width = cloud.width;
   frame.height = cloud.height;
 }

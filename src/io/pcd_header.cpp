@@ -7,6 +7,7 @@
 #include <fmt/core.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
@@ -273,6 +274,7 @@ class HeaderParser {
         fail(count_line_, "COUNT", fmt::format("field '{}' has COUNT {}; x, y and z need COUNT 1", f.name, f.count));
       }
     }
+    normal_fields();
     // PCL unpacks binary_compressed data field by field using each field's type, so a padding
     // field whose TYPE/SIZE pair PCL does not know would shift every field after it.
     if (h_.data == PcdData::binary_compressed) {
@@ -285,6 +287,32 @@ class HeaderParser {
         }
       }
     }
+  }
+
+  // normal_x/y/z count as normals only all together (a lone normal_x is just another field, as
+  // it was before normals were read); then they must be single floats like x/y/z.
+  void normal_fields() {
+    const std::array<const char*, 3> names = {"normal_x", "normal_y", "normal_z"};
+    std::array<std::size_t*, 3> idx = {&h_.nx, &h_.ny, &h_.nz};
+    for (std::size_t a = 0; a < 3; ++a) {
+      const auto it =
+          std::find_if(h_.fields.begin(), h_.fields.end(), [&](const PcdField& f) { return f.name == names[a]; });
+      if (it == h_.fields.end()) return;
+      *idx[a] = static_cast<std::size_t>(it - h_.fields.begin());
+    }
+    for (const std::size_t i : {h_.nx, h_.ny, h_.nz}) {
+      const PcdField& f = h_.fields[i];
+      if (f.type != 'F') {
+        fail(type_line_, "TYPE",
+             fmt::format("field '{}' is {} {}; normal_x, normal_y and normal_z must be F (float32 or float64)", f.name,
+                         f.type, f.size));
+      }
+      if (f.count != 1) {
+        fail(count_line_, "COUNT",
+             fmt::format("field '{}' has COUNT {}; normal_x, normal_y and normal_z need COUNT 1", f.name, f.count));
+      }
+    }
+    h_.has_normals = true;
   }
 
   const std::string& name_;

@@ -33,6 +33,9 @@ struct PcdHeader {
   std::size_t data_offset = 0;   // first byte after the DATA line
   int data_line = 0;             // 1-based line number of the DATA line
   std::size_t x = 0, y = 0, z = 0;  // indices into fields
+  // normal_x/y/z, when all three are present (then F and COUNT 1); a partial set is not normals.
+  bool has_normals = false;
+  std::size_t nx = 0, ny = 0, nz = 0;  // indices into fields, when has_normals
   // Values per ascii data line (sum of COUNT).
   [[nodiscard]] std::size_t values_per_point() const;
 };

@@ -22,6 +22,7 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace cbostm::io {
 namespace {
@@ -53,13 +54,15 @@ bool is_number(std::string_view s) {
 // after a warning, so every point line is counted and checked here first.
 void check_ascii(const std::string& text, const PcdHeader& h, const std::string& name) {
   const std::size_t per_point = h.values_per_point();
-  std::array<std::size_t, 3> col{};
+  // The fields whose values must be numbers: x, y, z and, when read, the normal's three.
+  std::vector<std::size_t> checked = {h.x, h.y, h.z};
+  if (h.has_normals) checked.insert(checked.end(), {h.nx, h.ny, h.nz});
+  std::vector<std::size_t> col(checked.size());
   {
     std::size_t c = 0;
     for (std::size_t i = 0; i < h.fields.size(); ++i) {
-      if (i == h.x) col[0] = c;
-      if (i == h.y) col[1] = c;
-      if (i == h.z) col[2] = c;
+      for (std::size_t k = 0; k < checked.size(); ++k)
+        if (i == checked[k]) col[k] = c;
       c += h.fields[i].count;
     }
   }
@@ -87,10 +90,10 @@ void check_ascii(const std::string& text, const PcdHeader& h, const std::string&
       throw Error(fmt::format("{}: data: line {}: {} values, expected {} (sum of COUNT)", name, line_no, tok.size(),
                               per_point));
     }
-    for (std::size_t a = 0; a < 3; ++a) {
-      if (!is_number(tok[col[a]])) {
-        throw Error(fmt::format("{}: data: line {}: {} value '{}' is not a number", name, line_no, "xyz"[a],
-                                tok[col[a]].substr(0, 32)));
+    for (std::size_t k = 0; k < col.size(); ++k) {
+      if (!is_number(tok[col[k]])) {
+        throw Error(fmt::format("{}: data: line {}: {} value '{}' is not a number", name, line_no,
+                                h.fields[checked[k]].name, tok[col[k]].substr(0, 32)));
       }
     }
     ++seen;
@@ -128,6 +131,7 @@ void decode_binary(const PcdHeader& h, std::uintmax_t file_size, const std::file
     return CoordColumn{buf.data() + h.fields[f].offset, h.point_step, h.fields[f].size == 8};
   };
   fill_xyz({column(h.x), column(h.y), column(h.z)}, h.points, frame.points);
+  if (h.has_normals) fill_xyz({column(h.nx), column(h.ny), column(h.nz)}, h.points, frame.normals);
 }
 
 // binary_compressed data: uint32 compressed size, uint32 uncompressed size, then LZF of the
@@ -176,6 +180,7 @@ void decode_compressed(const PcdHeader& h, std::uintmax_t file_size, const std::
     return CoordColumn{planar.data() + h.points * fd.offset, fd.size, fd.size == 8};
   };
   fill_xyz({column(h.x), column(h.y), column(h.z)}, h.points, frame.points);
+  if (h.has_normals) fill_xyz({column(h.nx), column(h.ny), column(h.nz)}, h.points, frame.normals);
 }
 
 // ascii data goes through PCL's reader, after check_ascii made sure it cannot trip over it.
@@ -186,6 +191,7 @@ void decode_ascii_with_pcl(const PcdHeader& h, const std::string& name, Frame& f
     throw Error(fmt::format("{}: data: PCL read {} x {} points where the header says {} x {}", name, cloud.width,
                             cloud.height, h.width, h.height));
   }
+  // The blob has the header's fields, so it holds normals exactly when h.has_normals.
   xyz_from_cloud(cloud, frame, name);
 }
 

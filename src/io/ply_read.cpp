@@ -12,6 +12,7 @@
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -140,6 +141,24 @@ Frame read_ply(const std::filesystem::path& path, std::uintmax_t file_size) {
     if (it->second != "float" && it->second != "float32" && it->second != "double" && it->second != "float64") {
       throw Error(fmt::format("{}: vertex property '{}' is {}; x, y and z must be float or double", name, axis,
                               it->second));
+    }
+  }
+  // Normals, as PCL reads them: nx/ny/nz (PCL renames them normal_x/y/z) or normal_x/y/z, all
+  // three or none; then float like x/y/z.
+  const auto property = [&](std::string_view p) {
+    return std::find_if(vertex->properties.begin(), vertex->properties.end(),
+                        [&](const auto& q) { return q.first == p; });
+  };
+  for (const auto& spelling : {std::array<const char*, 3>{"nx", "ny", "nz"},
+                               std::array<const char*, 3>{"normal_x", "normal_y", "normal_z"}}) {
+    const auto present = [&](const char* p) { return property(p) != vertex->properties.end(); };
+    if (!std::all_of(spelling.begin(), spelling.end(), present)) continue;
+    for (const char* p : spelling) {
+      const std::string& type = property(p)->second;
+      if (type != "float" && type != "float32" && type != "double" && type != "float64") {
+        throw Error(fmt::format("{}: vertex property '{}' is {}; {}, {} and {} must be float or double", name, p, type,
+                                spelling[0], spelling[1], spelling[2]));
+      }
     }
   }
   // PCL allocates the whole vertex blob up front, so a count the file cannot hold (each ascii
