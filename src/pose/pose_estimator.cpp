@@ -31,6 +31,7 @@ constexpr double kCoverageReach = 0.02;    // [m] a model point this near an obs
 constexpr double kCoverageMargin = 0.02;   // [m] the crop's edge is left out of the test
 constexpr std::size_t kCoverageStride = 3;
 constexpr double kUnseenWeight = 1.0;                  // per unit of unseen share, against the fit score in [0, 1]
+constexpr double kFloorShareToDrop = 0.3;  // of the crop's points
 constexpr double kConvergedMetres = 5e-3;  // still moving more than this after all iterations: not converged
 constexpr double kConvergedRadians = 1.0 * kDeg;
 
@@ -187,9 +188,12 @@ struct PoseEstimator::Impl {
     PoseResult result;
     const pose_detail::Viewpoint vp = viewpoint ? &*viewpoint : nullptr;
     std::vector<Eigen::Vector3d> pts = pose_detail::voxel_thin(world_points, options.voxel);
-    std::optional<double> support_z;
-    if (!options.hinge)
-      support_z = pose_detail::find_support_plane(pts, diameter, options.drop_support_plane, result.support_points);
+    std::optional<pose_detail::SupportPlane> support;
+    if (!options.hinge) support = pose_detail::find_support_plane(pts, diameter);
+    // A floor that makes up much of the crop (the believed sensor pose tilts it in) would hold the
+    // fit on itself: drop it then, whatever the option says.
+    if (support && (options.drop_support_plane || support->share > kFloorShareToDrop))
+      result.support_points = pose_detail::drop_support(pts, *support);
     if (pts.size() > options.max_points) pts = strided(pts, options.max_points);
     result.points = pts.size();
     if (pts.size() < options.min_points) {
@@ -235,11 +239,11 @@ struct PoseEstimator::Impl {
     std::vector<double> rank(kept.size());
     for (std::size_t i = 0; i < kept.size(); ++i) {
       rank[i] = kept[i].fit.score + unseen(kept[i]);
-      if (support_z && options.rests_on_support && !options.hinge) {
+      if (support && options.rests_on_support && !options.hinge) {
         const Eigen::Isometry3d W_T_O = kept[i].O_T_W.inverse();
         double lowest = std::numeric_limits<double>::infinity();
-        for (const auto& p : prepared.points) lowest = std::min(lowest, (W_T_O * p).z());
-        if (std::abs(lowest - *support_z) > kSupportTolerance) rank[i] += 1.0;  // scores are in [0, 1]
+        for (const auto& p : prepared.points) lowest = std::min(lowest, support->height_above(W_T_O * p));
+        if (std::abs(lowest) > kSupportTolerance) rank[i] += 1.0;  // scores are in [0, 1]
       }
     }
     const Candidate best = kept[static_cast<std::size_t>(std::min_element(rank.begin(), rank.end()) - rank.begin())];
@@ -252,10 +256,10 @@ struct PoseEstimator::Impl {
     }
     // The floor kept in the crop is no part of the object: the fitness counts the points above it.
     pose_detail::Fit fit = best.fit;
-    if (support_z && !options.drop_support_plane) {
+    if (support && result.support_points == 0) {
       std::vector<Eigen::Vector3d> above;
       for (const auto& p : pts)
-        if (p.z() >= *support_z + kFloorBand) above.push_back(p);
+        if (support->height_above(p) >= kFloorBand) above.push_back(p);
       if (above.size() >= options.min_points)
         fit = pose_detail::evaluate_fit(prepared, above, best.O_T_W, options.inlier_distance, vp);
     }

@@ -56,7 +56,10 @@ void print(const std::string& name, const Stats& s) {
   print_row("position", s.position, 100.0, "cm");
   print_row("rotation", s.rotation, 1.0, "deg");
   print_row("angle", s.angle, 1.0, "deg");
-  if (!s.position_in_sensor.empty() && s.position_in_sensor != s.position) {
+  bool differs = false;  // with the true sensor pose the two frames give the same errors
+  for (std::size_t i = 0; i < s.position.size() && i < s.position_in_sensor.size(); ++i)
+    differs = differs || std::abs(s.position[i] - s.position_in_sensor[i]) > 1e-6;
+  if (differs) {
     print_row("S position", s.position_in_sensor, 100.0, "cm");
     print_row("S rotation", s.rotation_in_sensor, 1.0, "deg");
   }

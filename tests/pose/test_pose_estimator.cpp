@@ -9,6 +9,7 @@
 #include <cbostm/synth/objects.hpp>
 #include <cbostm/synth/render.hpp>
 #include <cbostm/synth/scene.hpp>
+#include <cbostm/synth/world.hpp>
 #include <gtest/gtest.h>
 #include <test_frames.hpp>
 
@@ -79,6 +80,87 @@ TEST(PoseEstimator, RendersOfATiltedBoxAreRecoveredWithinTheIssueTolerance) {
     EXPECT_LT(e.rotation_deg, 5.0) << "rpy " << rpy.transpose();
     EXPECT_LT(e.position_m, 0.03) << "rpy " << rpy.transpose();
   }
+}
+
+// A box lying on the floor, seen from a robot's camera (1.05 m up, 2.8 m away), cropped by an area
+// that starts 3 cm above the floor, as a site file would draw it. `floor_pitch_deg` tilts the floor
+// as a 1 deg mount error makes the believed world do, so that it fills the bottom of the crop.
+struct FloorBoxView {
+  std::vector<Eigen::Vector3f> crop;
+  Eigen::Vector3d eye;
+  AreaBox area;
+};
+FloorBoxView box_on_floor(const Eigen::Isometry3d& W_T_O, std::uint64_t seed, double floor_pitch_deg = 0.0) {
+  synth::Scene scene;
+  synth::add_carton(scene, W_T_O, kBox);
+  const double lift = floor_pitch_deg == 0.0 ? 0.0 : 0.02;  // a tilted floor crosses z = 0 under the box
+  scene.add_box(pose_from_xyz_rpy_deg({0.0, 0.0, lift - 0.01}, {0.0, floor_pitch_deg, 0.0}), {6.0, 6.0, 0.02},
+                synth::materials::floor);
+  FloorBoxView v;
+  v.eye = Eigen::Vector3d(-2.8, 0.3, 1.05);
+  std::mt19937_64 rng(seed);
+  const Frame f = synth::render(scene, test::look_at(v.eye, Eigen::Vector3d(0.0, 0.0, 0.2)), synth::SensorModel{}, rng);
+  v.area.center = Eigen::Vector3d(0.0, 0.0, 0.33);
+  v.area.size = Eigen::Vector3d(1.2, 1.2, 0.6);
+  v.crop = crop_to_area(f.points, f.W_T_S, v.area);
+  return v;
+}
+
+TEST(PoseEstimator, BoxLyingOnAnyFaceKeepsItsEdgesApart) {
+  // The bottom edge is hidden under the area's floor clearance, so the box lying on another face
+  // explains the seen points almost as well; the 0.40, 0.30 and 0.25 m edges must still come out apart.
+  const PoseEstimator estimator(box_reference(kBox));
+  int k = 0;
+  for (const Eigen::Vector3d& rpy : {Eigen::Vector3d(90, 0, 30), Eigen::Vector3d(-90, 0, -142), Eigen::Vector3d(0, 90, -86),
+                                    Eigen::Vector3d(90, 0, 5), Eigen::Vector3d(0, 0, 38), Eigen::Vector3d(0, 90, 20)}) {
+    const Eigen::Matrix3d R = pose_from_xyz_rpy_deg({0, 0, 0}, rpy).linear();
+    const double half_height = 0.5 * (R.cwiseAbs() * kBox).z();  // resting on the floor
+    const Eigen::Isometry3d truth = pose_from_xyz_rpy_deg({0.0, 0.0, half_height}, rpy);
+    const FloorBoxView v = box_on_floor(truth, 40 + k++);
+    const PoseResult r = estimator.estimate(v.crop, v.eye, v.area);
+    ASSERT_TRUE(r.ok()) << r.reason;
+    const PoseError e = pose_error(r.pose->W_T_O, truth, estimator.reference().symmetries);
+    EXPECT_LT(e.rotation_deg, 5.0) << "rpy " << rpy.transpose();
+    EXPECT_LT(e.position_m, 0.02) << "rpy " << rpy.transpose();
+  }
+}
+
+TEST(PoseEstimator, SimulatedFramesThatNeedTheViewCoverage) {
+  // Two frames of tests/pose/pose_eval (seed 1: frames 55 and 104) that the seen points alone fit
+  // with two edges swapped (89 and 119 deg off); what that pose would have shown the camera and was
+  // not seen rules it out. The states are replayed from the same random sequence.
+  const synth::World world = synth::standard_world();
+  const synth::ObjectSetup& box = world.object("box_401");
+  const PoseEstimator estimator(box_reference(kBox, 0.005, box.W_T_F));
+  std::mt19937_64 rng(1);
+  for (int i = 1; i <= 104; ++i) {
+    const synth::ObjectState state = synth::sample_state(box, "present", synth::Split::test, rng);
+    if (i != 55 && i != 104) continue;
+    synth::FrameRequest req;
+    req.object = box.id;
+    req.label = state.label;
+    req.seed = 100000 + static_cast<std::uint64_t>(i);
+    req.robot = world.robots[req.seed % world.robots.size()].name;
+    req.state = state;
+    const synth::SynthFrame f = synth::render_object_frame(world, req);
+    const Eigen::Isometry3d& W_T_S = f.truth.sensor_pose;
+    const PoseResult r = estimator.estimate(crop_to_area(f.frame.points, W_T_S, box.area), W_T_S.translation(), box.area);
+    ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.reason;
+    EXPECT_LT(pose_error(r.pose->W_T_O, *f.truth.state.W_T_O, estimator.reference().symmetries).rotation_deg, 5.0)
+        << "frame " << i;
+  }
+}
+
+TEST(PoseEstimator, TiltedFloorFillingTheCropIsLeftOut) {
+  const PoseEstimator estimator(box_reference(kBox));
+  const Eigen::Isometry3d truth = pose_from_xyz_rpy_deg({0.0, 0.0, 0.125}, {0, 0, 25});
+  const FloorBoxView v = box_on_floor(truth, 7, -3.0);  // the floor rises from -1 to +5 cm across the crop
+  const PoseResult r = estimator.estimate(v.crop, v.eye, v.area);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_GT(r.support_points, r.points / 2) << "the floor should be a large share of the crop here";
+  const PoseError e = pose_error(r.pose->W_T_O, truth, estimator.reference().symmetries);
+  EXPECT_LT(e.rotation_deg, 3.0);
+  EXPECT_LT(e.position_m, 0.03);
 }
 
 TEST(PoseEstimator, SymmetricBoxIsReportedNearestTheReference) {
