@@ -92,8 +92,25 @@ PoseReference reference_from_cloud(const Frame& cloud_in_O, const Eigen::Isometr
   PoseReference ref;
   ref.W_T_O = W_T_O;
   ref.source = cloud_in_O.source;
-  for (const Eigen::Vector3f& p : cloud_in_O.points)
-    if (p.allFinite()) ref.points.push_back(p);
+  const bool normals = !cloud_in_O.normals.empty();
+  if (normals && cloud_in_O.normals.size() != cloud_in_O.points.size())
+    throw Error(fmt::format("{}: {} normals for {} points", ref.source, cloud_in_O.normals.size(),
+                            cloud_in_O.points.size()));
+  for (std::size_t i = 0; i < cloud_in_O.points.size(); ++i) {
+    const Eigen::Vector3f& p = cloud_in_O.points[i];
+    if (!p.allFinite()) continue;
+    if (!normals) {
+      ref.points.push_back(p);
+      continue;
+    }
+    // A reference file's normals point out of the solid, as a model's do (docs/file-formats.md).
+    // A point without a usable normal would be the one point the back-face test cannot judge.
+    const Eigen::Vector3d n = cloud_in_O.normals[i].cast<double>();
+    if (!n.allFinite() || !(n.norm() > 1e-6)) continue;
+    ref.points.push_back(p);
+    ref.normals.push_back(n.normalized().cast<float>());
+  }
+  ref.outward_normals = normals;
   if (ref.points.size() < 10)
     throw Error(fmt::format("{}: {} valid points; a pose reference needs at least 10", ref.source, ref.points.size()));
   return ref;

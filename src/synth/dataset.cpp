@@ -90,8 +90,9 @@ void write_references(const std::filesystem::path& out, const World& world) {
   for (const ObjectSetup& object : world.objects) {
     const std::optional<ReferenceModel> model = reference_model(object);
     if (!model) continue;
-    Frame cloud;  // points in O; VIEWPOINT = W_T_O of the reference
+    Frame cloud;  // points and outward normals in O; VIEWPOINT = W_T_O of the reference
     cloud.points = model->points;
+    cloud.normals = model->normals;
     cloud.width = static_cast<std::uint32_t>(cloud.points.size());
     cloud.height = 1;
     cloud.W_T_S = model->W_T_O;

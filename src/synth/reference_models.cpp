@@ -22,7 +22,13 @@ int steps(double length, double spacing) { return std::max(1, static_cast<int>(s
 // Cell centres, so that neighbouring faces do not put two points on a shared edge.
 double cell(double half, int i, int n) { return -half + (i + 0.5) * 2.0 * half / n; }
 
-void sample_box(const Eigen::Vector3d& h, double spacing, const Eigen::Isometry3d& T, std::vector<Eigen::Vector3f>& out) {
+// Appends a point given in the primitive's frame, with its outward normal, both moved by T.
+void put(SurfaceSamples& out, const Eigen::Isometry3d& T, const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+  out.points.push_back((T * p).cast<float>());
+  out.normals.push_back((T.linear() * n).normalized().cast<float>());
+}
+
+void sample_box(const Eigen::Vector3d& h, double spacing, const Eigen::Isometry3d& T, SurfaceSamples& out) {
   for (int axis = 0; axis < 3; ++axis) {
     const int u = (axis + 1) % 3, v = (axis + 2) % 3;
     const int nu = steps(2 * h[u], spacing), nv = steps(2 * h[v], spacing);
@@ -33,18 +39,21 @@ void sample_box(const Eigen::Vector3d& h, double spacing, const Eigen::Isometry3
           p[axis] = side * h[axis];
           p[u] = cell(h[u], i, nu);
           p[v] = cell(h[v], j, nv);
-          out.push_back((T * p).cast<float>());
+          Eigen::Vector3d n = Eigen::Vector3d::Zero();
+          n[axis] = side;
+          put(out, T, p, n);
         }
   }
 }
 
 void sample_cylinder(double r, double half_height, double spacing, const Eigen::Isometry3d& T,
-                     std::vector<Eigen::Vector3f>& out) {
+                     SurfaceSamples& out) {
   const int na = steps(2 * kPi * r, spacing), nz = steps(2 * half_height, spacing);
   for (int i = 0; i < na; ++i) {
     const double a = 2 * kPi * (i + 0.5) / na;
     for (int j = 0; j < nz; ++j)
-      out.push_back((T * Eigen::Vector3d(r * std::cos(a), r * std::sin(a), cell(half_height, j, nz))).cast<float>());
+      put(out, T, Eigen::Vector3d(r * std::cos(a), r * std::sin(a), cell(half_height, j, nz)),
+          Eigen::Vector3d(std::cos(a), std::sin(a), 0.0));
   }
   const int nr = steps(r, spacing);
   for (double side : {-1.0, 1.0})
@@ -53,37 +62,71 @@ void sample_cylinder(double r, double half_height, double spacing, const Eigen::
       const int ring = steps(2 * kPi * rr, spacing);
       for (int i = 0; i < ring; ++i) {
         const double a = 2 * kPi * (i + 0.5) / ring;
-        out.push_back((T * Eigen::Vector3d(rr * std::cos(a), rr * std::sin(a), side * half_height)).cast<float>());
+        put(out, T, Eigen::Vector3d(rr * std::cos(a), rr * std::sin(a), side * half_height),
+            Eigen::Vector3d(0.0, 0.0, side));
       }
     }
 }
 
-void sample_sphere(double r, double spacing, const Eigen::Isometry3d& T, std::vector<Eigen::Vector3f>& out) {
+void sample_sphere(double r, double spacing, const Eigen::Isometry3d& T, SurfaceSamples& out) {
   const int n = std::max(8, static_cast<int>(std::lround(4 * kPi * r * r / (spacing * spacing))));
   const double golden = kPi * (3.0 - std::sqrt(5.0));
   for (int i = 0; i < n; ++i) {
     const double z = 1.0 - 2.0 * (i + 0.5) / n;
     const double s = std::sqrt(1.0 - z * z);
-    out.push_back((T * Eigen::Vector3d(r * s * std::cos(golden * i), r * s * std::sin(golden * i), r * z)).cast<float>());
+    const Eigen::Vector3d u(s * std::cos(golden * i), s * std::sin(golden * i), z);
+    put(out, T, r * u, u);
   }
+}
+
+// Whether a world point lies inside the primitive or within `tol` of its surface.
+bool covered_by(const Primitive& p, const Eigen::Vector3d& x_W, double tol) {
+  const Eigen::Vector3d x = p.W_T_P.inverse() * x_W;
+  switch (p.shape) {
+    case Shape::box: return (x.cwiseAbs() - p.half).maxCoeff() <= tol;
+    case Shape::cylinder: return x.head<2>().norm() <= p.half.x() + tol && std::abs(x.z()) <= p.half.z() + tol;
+    case Shape::sphere: return x.norm() <= p.half.x() + tol;
+  }
+  return false;
 }
 
 DoorGeometry door_geometry(const ObjectSetup& o) { return DoorGeometry{.hinge_left = o.hinge_left}; }
 
 }  // namespace
 
-std::vector<Eigen::Vector3f> sample_surface(const Scene& scene, double spacing, const Eigen::Isometry3d& O_T_W) {
+SurfaceSamples sample_surface_with_normals(const Scene& scene, double spacing, const Eigen::Isometry3d& O_T_W) {
   if (!(spacing > 0.0)) throw Error(fmt::format("sample_surface: spacing {} must be > 0", spacing));
-  std::vector<Eigen::Vector3f> out;
-  for (const Primitive& p : scene.primitives()) {
+  // Samples on a face that touches or lies inside another primitive (a chair leg's top against
+  // the seat, a handle's base on the leaf) are not on the object's surface: nothing can see them,
+  // and their normals would point into the solid. 1 mm of contact counts; cell centres keep
+  // samples of neighbouring coplanar faces at least spacing/2 from each other's edges.
+  const double contact = std::min(0.001, spacing / 4);
+  const Eigen::Isometry3d W_T_O = O_T_W.inverse();
+  const std::vector<Primitive>& prims = scene.primitives();
+  SurfaceSamples out;
+  for (std::size_t k = 0; k < prims.size(); ++k) {
+    const Primitive& p = prims[k];
     const Eigen::Isometry3d T = O_T_W * p.W_T_P;
+    SurfaceSamples one;
     switch (p.shape) {
-      case Shape::box: sample_box(p.half, spacing, T, out); break;
-      case Shape::cylinder: sample_cylinder(p.half.x(), p.half.z(), spacing, T, out); break;
-      case Shape::sphere: sample_sphere(p.half.x(), spacing, T, out); break;
+      case Shape::box: sample_box(p.half, spacing, T, one); break;
+      case Shape::cylinder: sample_cylinder(p.half.x(), p.half.z(), spacing, T, one); break;
+      case Shape::sphere: sample_sphere(p.half.x(), spacing, T, one); break;
+    }
+    for (std::size_t i = 0; i < one.points.size(); ++i) {
+      const Eigen::Vector3d x_W = W_T_O * one.points[i].cast<double>();
+      bool hidden = false;
+      for (std::size_t o = 0; o < prims.size() && !hidden; ++o) hidden = o != k && covered_by(prims[o], x_W, contact);
+      if (hidden) continue;
+      out.points.push_back(one.points[i]);
+      out.normals.push_back(one.normals[i]);
     }
   }
   return out;
+}
+
+std::vector<Eigen::Vector3f> sample_surface(const Scene& scene, double spacing, const Eigen::Isometry3d& O_T_W) {
+  return sample_surface_with_normals(scene, spacing, O_T_W).points;
 }
 
 std::optional<ReferenceModel> reference_model(const ObjectSetup& object, double spacing) {
@@ -113,21 +156,27 @@ std::optional<ReferenceModel> reference_model(const ObjectSetup& object, double 
             leaf_only.add_sphere(p.W_T_P.translation(), p.half.x(), p.material);
         }
       }
-      m.points = sample_surface(leaf_only, spacing, O_T_W);
+      SurfaceSamples leaf_surface = sample_surface_with_normals(leaf_only, spacing, O_T_W);
+      m.points = std::move(leaf_surface.points);
+      m.normals = std::move(leaf_surface.normals);
       return m;
     }
     case Model::box: {
       m.W_T_O = object.W_T_F * at(0.0, 0.0, kCartonSize.z() / 2);
       Scene s;
       add_carton(s, Eigen::Isometry3d::Identity(), kCartonSize);
-      m.points = sample_surface(s, spacing);
+      SurfaceSamples surface = sample_surface_with_normals(s, spacing);
+      m.points = std::move(surface.points);
+      m.normals = std::move(surface.normals);
       return m;
     }
     case Model::chair: {
       m.W_T_O = object.W_T_F;
       Scene s;
       add_chair(s, Eigen::Isometry3d::Identity());
-      m.points = sample_surface(s, spacing);
+      SurfaceSamples surface = sample_surface_with_normals(s, spacing);
+      m.points = std::move(surface.points);
+      m.normals = std::move(surface.normals);
       return m;
     }
     case Model::window:

@@ -12,14 +12,26 @@
 
 namespace cbostm::synth {
 
+struct SurfaceSamples {
+  std::vector<Eigen::Vector3f> points;   // [m]
+  std::vector<Eigen::Vector3f> normals;  // unit, out of the solid, one per point
+};
+
 // Points on every face of every primitive of `scene`, about `spacing` metres apart (boxes on a grid
-// per face, cylinders on rings over the side and both caps, spheres on a Fibonacci spiral), moved
-// into another frame by O_T_W. Throws cbostm::Error for spacing <= 0.
+// per face, cylinders on rings over the side and both caps, spheres on a Fibonacci spiral), each with
+// its face's outward normal, moved into another frame by O_T_W. Samples inside another primitive or
+// within 1 mm of it (faces in contact) are left out: they are not on the surface of the union.
+// Throws cbostm::Error for spacing <= 0.
+[[nodiscard]] SurfaceSamples sample_surface_with_normals(
+    const Scene& scene, double spacing = 0.005, const Eigen::Isometry3d& O_T_W = Eigen::Isometry3d::Identity());
+
+// The points of sample_surface_with_normals.
 [[nodiscard]] std::vector<Eigen::Vector3f> sample_surface(const Scene& scene, double spacing = 0.005,
                                                           const Eigen::Isometry3d& O_T_W = Eigen::Isometry3d::Identity());
 
 struct ReferenceModel {
   std::vector<Eigen::Vector3f> points;                       // [m] in O
+  std::vector<Eigen::Vector3f> normals;                      // unit, in O, out of the solid, one per point
   Eigen::Isometry3d W_T_O = Eigen::Isometry3d::Identity();  // the reference pose
 };
 
