@@ -1,47 +1,20 @@
 // End to end: `cboscan synth` writes references and hinges, `cboscan eval` estimates the poses of
 // the test frames and reports their errors; wrong wiring or a wrong estimator breaks the bounds.
-#include "eval_test_util.hpp"
+#include "pose_cli_util.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <cstdlib>
-#include <regex>
-#include <sys/wait.h>
 
 namespace cbostm {
 namespace {
 
+using evaltest::number_after;
+using evaltest::pose_error_of;
+using evaltest::run;
 using evaltest::ScratchDir;
 using evaltest::slurp;
 using ::testing::HasSubstr;
-
-int run(const std::string& args, const ScratchDir& dir) {
-  const std::string cmd = std::string("'") + CBOSTM_CBOSCAN + "' " + args + " >'" + (dir / "stdout.txt").string() +
-                          "' 2>'" + (dir / "stderr.txt").string() + "' </dev/null";
-  const int raw = std::system(cmd.c_str());
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-}
-
-// The object "pose_error" of `model` in metrics.json (written by our JsonWriter, no spaces).
-std::string pose_error_of(const std::string& json, const std::string& model) {
-  const std::size_t at = json.find("\"" + model + "\":{\"labels\"");
-  if (at == std::string::npos) return {};
-  const std::size_t pe = json.find("\"pose_error\":", at);
-  const std::size_t next_model = json.find(":{\"labels\"", at + model.size() + 12);
-  if (pe == std::string::npos || (next_model != std::string::npos && pe > next_model)) return {};
-  return json.substr(pe, json.find("}}", pe) + 2 - pe);
-}
-
-double number_after(const std::string& text, const std::string& stat, const std::string& field) {
-  const std::regex re("\"" + stat + "\":\\{\"count\":[0-9]+,\"median\":([^,]+),\"p95\":([^,]+),\"max\":([^}]+)\\}");
-  std::smatch m;
-  if (!std::regex_search(text, m, re)) return std::nan("");
-  const int group = field == "median" ? 1 : field == "p95" ? 2 : 3;
-  const std::string v = m[group].str();
-  return v == "null" ? std::nan("") : std::stod(v);
-}
 
 TEST(EvalPoseCli, SynthDoorAndBoxGetPoseErrors) {
   ScratchDir dir;

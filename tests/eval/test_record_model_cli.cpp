@@ -1,37 +1,22 @@
 // `cboscan record --reference-model`: a model file becomes the templates' pose reference, placed by
 // its own VIEWPOINT or --reference-pose; eval then measures the door's angle against it.
-#include "eval_test_util.hpp"
+#include "pose_cli_util.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <regex>
-#include <sys/wait.h>
+#include <fstream>
+
 
 namespace cbostm {
 namespace {
 
+using evaltest::number_after;
+using evaltest::pose_error_of;
+using evaltest::run;
 using evaltest::ScratchDir;
 using evaltest::slurp;
 using ::testing::HasSubstr;
-
-int run(const std::string& args, const ScratchDir& dir) {
-  const std::string cmd = std::string("'") + CBOSTM_CBOSCAN + "' " + args + " >'" + (dir / "stdout.txt").string() +
-                          "' 2>'" + (dir / "stderr.txt").string() + "' </dev/null";
-  const int raw = std::system(cmd.c_str());
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-}
-
-double door_angle_stat(const std::string& metrics_json, const std::string& field) {
-  const std::size_t at = metrics_json.find("\"door\":{\"labels\"");
-  const std::regex re("\"angle_deg\":\\{\"count\":[0-9]+,\"median\":([^,]+),\"p95\":([^,]+),\"max\":([^}]+)\\}");
-  std::smatch m;
-  const std::string rest = at == std::string::npos ? std::string() : metrics_json.substr(at);
-  if (!std::regex_search(rest, m, re)) return std::nan("");
-  const std::string v = m[field == "median" ? 1 : 2].str();
-  return v == "null" ? std::nan("") : std::stod(v);
-}
 
 TEST(RecordModelCli, ModelReferenceGivesTheDoorAngle) {
   ScratchDir dir;
@@ -61,9 +46,9 @@ TEST(RecordModelCli, ModelReferenceGivesTheDoorAngle) {
                 dir),
             0)
       << slurp(dir / "stderr.txt");
-  const std::string json = slurp(out / "metrics.json");
-  EXPECT_LT(door_angle_stat(json, "median"), 2.0) << json;
-  EXPECT_LT(door_angle_stat(json, "p95"), 5.0) << json;
+  const std::string door = pose_error_of(slurp(out / "metrics.json"), "door");
+  EXPECT_LT(number_after(door, "angle_deg", "median"), 2.0) << door;
+  EXPECT_LT(number_after(door, "angle_deg", "p95"), 5.0) << door;
 
   // Refused before anything is written: a model that is not a cloud, and --reference with a model.
   const auto bad = dir / "bad.pcd";
