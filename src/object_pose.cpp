@@ -25,9 +25,16 @@ void write_reference_cloud(const std::filesystem::path& path, const std::vector<
 
 void write_reference_model(const std::filesystem::path& path, const Frame& model_in_O, const Eigen::Isometry3d& W_T_O) {
   Frame f;
+  const bool normals = !model_in_O.normals.empty();
+  if (normals && model_in_O.normals.size() != model_in_O.points.size())
+    throw Error(fmt::format("{}: {} normals for {} points", model_in_O.source, model_in_O.normals.size(),
+                            model_in_O.points.size()));
   f.points.reserve(model_in_O.points.size());
-  for (const auto& p : model_in_O.points)
-    if (p.allFinite()) f.points.push_back(p);
+  for (std::size_t i = 0; i < model_in_O.points.size(); ++i) {
+    if (!model_in_O.points[i].allFinite() || (normals && !model_in_O.normals[i].allFinite())) continue;
+    f.points.push_back(model_in_O.points[i]);
+    if (normals) f.normals.push_back(model_in_O.normals[i]);
+  }
   if (f.points.size() < 10)
     throw Error(fmt::format("{}: {} valid points; a reference model needs at least 10", model_in_O.source,
                             f.points.size()));

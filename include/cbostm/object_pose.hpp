@@ -22,7 +22,8 @@ void write_reference_cloud(const std::filesystem::path& path, const std::vector<
                            const Eigen::Isometry3d& W_T_O);
 
 // A model of the object (points in O, e.g. sampled from CAD; cboscan record --reference-model) stored
-// as a reference: non-finite points dropped, VIEWPOINT = W_T_O. Throws cbostm::Error naming the
+// as a reference: its normals kept (taken to point out of the solid), points with a non-finite
+// coordinate or normal dropped, VIEWPOINT = W_T_O. Throws cbostm::Error naming the
 // model's source when fewer than 10 points are left.
 void write_reference_model(const std::filesystem::path& path, const Frame& model_in_O, const Eigen::Isometry3d& W_T_O);
 

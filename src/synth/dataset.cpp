@@ -69,23 +69,6 @@ std::string describe(const SensorModel& s, const World& world) {
   return y;
 }
 
-std::string site_yaml_with_hinges(const World& world) {
-  std::string y = site_yaml(world);
-  for (const ObjectSetup& object : world.objects) {
-    const std::optional<Hinge> h = object_hinge(object);
-    if (!h) continue;
-    // site_yaml writes each object as "  - id: ID\n    model: MODEL\n" followed by its other keys.
-    const std::string head = fmt::format("  - id: {}\n    model: {}\n", object.id, to_string(object.model));
-    const std::size_t at = y.find(head);
-    if (at == std::string::npos) throw Error(fmt::format("synth: site.yaml: no entry for object {}", object.id));
-    auto n = [](double v) { return std::abs(v) < 5e-7 ? 0.0 : v; };  // no "-0"
-    y.insert(at + head.size(), fmt::format("    hinge: {{ point: [{:.6g}, {:.6g}, {:.6g}], axis: [{:.6g}, {:.6g}, {:.6g}] }}\n",
-                                           n(h->point.x()), n(h->point.y()), n(h->point.z()), n(h->axis.x()),
-                                           n(h->axis.y()), n(h->axis.z())));
-  }
-  return y;
-}
-
 void write_references(const std::filesystem::path& out, const World& world) {
   for (const ObjectSetup& object : world.objects) {
     const std::optional<ReferenceModel> model = reference_model(object);
@@ -112,7 +95,7 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
   o.sensor.validate();
   const World world = standard_world(o.scenes, o.robots, o.seed, o.noise);
   detail::prepare_output(o.out, o.force);
-  write_file_atomically(o.out / "site.yaml", detail::site_yaml_with_hinges(world));
+  write_file_atomically(o.out / "site.yaml", site_yaml(world));
   detail::write_references(o.out, world);
 
   DatasetSummary summary;

@@ -1,5 +1,6 @@
 // The YAML the simulator writes: site.yaml and the truth sidecars. Written as text, in the exact
 // schema the site loader and the evaluation read.
+#include <cbostm/synth/reference_models.hpp>
 #include <cbostm/synth/world.hpp>
 
 #include <cbostm/pose.hpp>
@@ -54,6 +55,11 @@ std::string site_yaml(const World& world) {
     y += fmt::format("    grid: [{}, {}, {}]\n", o.grid.nx, o.grid.ny, o.grid.nz);
     y += fmt::format("    labels: {}\n", list(o.labels));
     if (o.model == Model::extinguisher) y += "    reject_below: auto\n    on_reject: obstructed\n";
+    if (const std::optional<Hinge> h = object_hinge(o)) {  // the leaf frame O turns about it; opening is positive
+      auto n = [](double v) { return std::abs(v) < 5e-7 ? 0.0 : v; };  // no "-0"
+      y += fmt::format("    hinge: {{ point: [{:.6g}, {:.6g}, {:.6g}], axis: [{:.6g}, {:.6g}, {:.6g}] }}\n", n(h->point.x()),
+                       n(h->point.y()), n(h->point.z()), n(h->axis.x()), n(h->axis.y()), n(h->axis.z()));
+    }
     // An upright chair turns about z; its legs and backrest are thinner than the noise spreads their points.
     if (o.model == Model::chair) y += "    pose: { search: yaw, viewpoint: false }\n";
   }
