@@ -119,27 +119,34 @@ std::optional<double> auto_reject_threshold(const ObjectSpec& object, const std:
   return std::clamp(std::min(lowest - one_cell, med - 4.0 * sigma), 0.0, 1.0);
 }
 
-Classification classify_signature(const Signature& signature, std::size_t points, const ObjectSpec& object,
-                                  const std::vector<const Template*>& templates, double reject_threshold,
-                                  const VoxelWeights* weights) {
-  Classification c;
+namespace {
+
+// Best score per label over the templates, `score(t)` giving a template's score and the candidate
+// signature it was reached on; fills everything but `signature` and `shift`, and returns the
+// candidate the winning template used.
+template <typename ScoreFn>
+std::size_t rank_labels(Classification& c, std::size_t bits, const ObjectSpec& object,
+                        const std::vector<const Template*>& templates, double reject_threshold, ScoreFn score) {
   c.object_id = object.id;
   c.model = object.model;
-  c.points = points;
   c.threshold = reject_threshold;
-  c.signature = signature;
   if (templates.empty()) throw Error(fmt::format("no templates for object '{}': record some first", object.id));
 
   // Best score per label; labels in report order make ties deterministic.
   std::vector<double> best(object.labels.size(), -1.0);
+  std::vector<std::size_t> used(object.labels.size(), 0);
   for (const Template* t : templates) {
     const auto it = std::find(object.labels.begin(), object.labels.end(), t->label);
     if (it == object.labels.end()) continue;
-    if (t->bits.size() != signature.size())
+    if (t->bits.size() != bits)
       throw Error(fmt::format("{}: grid: {} bits, but object '{}' has {}", t->file.string(), t->bits.size(), object.id,
-                              signature.size()));
-    auto& b = best[static_cast<std::size_t>(it - object.labels.begin())];
-    b = std::max(b, match_score(signature, t->bits, object.scoring, weights));
+                              bits));
+    const auto l = static_cast<std::size_t>(it - object.labels.begin());
+    const auto [v, k] = score(*t);
+    if (v > best[l]) {
+      best[l] = v;
+      used[l] = k;
+    }
   }
   std::size_t win = best.size();
   std::size_t second = best.size();
@@ -161,6 +168,62 @@ Classification classify_signature(const Signature& signature, std::size_t points
   }
   c.rejected = c.score < reject_threshold;
   c.label = c.rejected ? object.on_reject : c.best_match;
+  return used[win];
+}
+
+}  // namespace
+
+Classification classify_signature(const Signature& signature, std::size_t points, const ObjectSpec& object,
+                                  const std::vector<const Template*>& templates, double reject_threshold,
+                                  const VoxelWeights* weights) {
+  Classification c;
+  c.points = points;
+  c.signature = signature;
+  rank_labels(c, signature.size(), object, templates, reject_threshold, [&](const Template& t) {
+    return std::pair{match_score(signature, t.bits, object.scoring, weights), std::size_t{0}};
+  });
+  return c;
+}
+
+const std::vector<Eigen::Vector3i>& search_shifts() {
+  static const std::vector<Eigen::Vector3i> shifts = [] {
+    std::vector<Eigen::Vector3i> v{Eigen::Vector3i::Zero()};
+    for (int y = -1; y <= 1; ++y)
+      for (int x = -1; x <= 1; ++x)
+        if (x != 0 || y != 0) v.emplace_back(x, y, 0);
+    return v;
+  }();
+  return shifts;
+}
+
+std::vector<ShiftedSignature> shifted_signatures(const HalfCellOccupancy& half, std::uint32_t min_points) {
+  std::vector<ShiftedSignature> out;
+  for (const Eigen::Vector3i& s : search_shifts())
+    out.push_back({s, signature_from_counts(shifted_occupancy(half, s).counts, min_points)});
+  return out;
+}
+
+Classification classify_shifted(const std::vector<ShiftedSignature>& candidates, std::size_t points,
+                                const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                double reject_threshold, const VoxelWeights* weights) {
+  if (candidates.empty()) throw Error(fmt::format("object '{}': no signatures to classify", object.id));
+  const double per_half_cell = kShiftPenaltyVoxels / static_cast<double>(std::max<std::size_t>(object.grid.cells(), 1));
+  Classification c;
+  c.points = points;
+  const std::size_t k = rank_labels(c, candidates.front().signature.size(), object, templates, reject_threshold,
+                                    [&](const Template& t) {
+                                      std::pair<double, std::size_t> best{-1.0, 0};
+                                      for (std::size_t i = 0; i < candidates.size(); ++i) {
+                                        const double v = match_score(candidates[i].signature, t.bits, object.scoring,
+                                                                     weights) -
+                                                          per_half_cell * candidates[i].shift.cwiseAbs().sum();
+                                        if (v > best.first) best = {v, i};
+                                      }
+                                      best.first = std::max(best.first, 0.0);
+                                      return best;
+                                    });
+  c.signature = candidates[k].signature;
+  c.shift = candidates[k].shift;
   return c;
 }
 
@@ -180,7 +243,14 @@ Classification ObjectMatcher::classify(const Signature& signature, std::size_t p
   return classify_signature(signature, points, *object_, templates_, threshold_, weights_.empty() ? nullptr : &weights_);
 }
 
+Classification ObjectMatcher::classify(const HalfCellOccupancy& half) const {
+  const AreaOccupancy zero = shifted_occupancy(half, Eigen::Vector3i::Zero());
+  return classify_shifted(shifted_signatures(half, object_->min_points), zero.points_in_area, *object_, templates_,
+                          threshold_, weights_.empty() ? nullptr : &weights_);
+}
+
 Classification ObjectMatcher::classify(const Frame& frame, const Eigen::Isometry3d& W_T_S) const {
+  if (object_->shift_search) return classify(count_half_cell_occupancy(frame.points, W_T_S, object_->area, object_->grid));
   const AreaOccupancy occ = count_area_occupancy(frame.points, W_T_S, object_->area, object_->grid);
   return classify(signature_from_counts(occ.counts, object_->min_points), occ.points_in_area);
 }
@@ -216,7 +286,10 @@ std::vector<Classification> SiteClassifier::classify(const Frame& frame, const E
   for (const auto& o : site_.objects) {
     const ObjectMatcher& m = matchers_.at(o.id);
     if (m.templates().empty()) continue;  // nothing recorded for it yet: nothing to say
-    const AreaOccupancy occ = count_area_occupancy(frame.points, W_T_S, o.area, o.grid);
+    std::optional<HalfCellOccupancy> half;
+    if (o.shift_search) half = count_half_cell_occupancy(frame.points, W_T_S, o.area, o.grid);
+    const AreaOccupancy occ = half ? shifted_occupancy(*half, Eigen::Vector3i::Zero())
+                                   : count_area_occupancy(frame.points, W_T_S, o.area, o.grid);
     // In view: enough points in the area, or the area's centre inside the frame's view cone (an
     // obstruction close to the camera leaves the area empty, and that is worth reporting).
     const bool enough_points = occ.points_in_area >= std::max<std::size_t>(o.min_area_points, 1);
@@ -224,7 +297,7 @@ std::vector<Classification> SiteClassifier::classify(const Frame& frame, const E
       if (!cone) cone.emplace(frame);
       if (!cone->sees(S_T_W * o.area.center)) continue;
     }
-    out.push_back(m.classify(signature_from_counts(occ.counts, o.min_points), occ.points_in_area));
+    out.push_back(half ? m.classify(*half) : m.classify(signature_from_counts(occ.counts, o.min_points), occ.points_in_area));
   }
   return out;
 }

@@ -1,6 +1,11 @@
 #include <cbostm/occupancy.hpp>
 
+#include <cbostm/error.hpp>
+
+#include <fmt/core.h>
+
 #include <climits>
+#include <cmath>
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define CBOSTM_OCCUPANCY_AVX2 1
@@ -23,6 +28,7 @@ namespace {
 struct CellMapping {
   Eigen::Matrix3f R;
   Eigen::Vector3f t;
+  float lo = 0.0F;  // cells span [lo, n) along each axis
   float nx, ny, nz;
 
   CellMapping(const Eigen::Isometry3d& W_T_S, const AreaBox& area, const GridShape& grid) {
@@ -37,24 +43,43 @@ struct CellMapping {
   }
   // NaN fails every comparison, so non-finite points drop out without a separate test.
   [[nodiscard]] bool inside(const Eigen::Vector3f& u) const {
-    return u.x() >= 0.0F && u.x() < nx && u.y() >= 0.0F && u.y() < ny && u.z() >= 0.0F && u.z() < nz;
+    return u.x() >= lo && u.x() < nx && u.y() >= lo && u.y() < ny && u.z() >= lo && u.z() < nz;
   }
 };
+
+// The half-cell mapping: the coarse one times two, so a point's half-cell coordinate is exactly
+// twice its cell coordinate (doubling every product and sum is exact in binary floating point)
+// and the zero shift puts every point in the very cell the coarse count does. The grown area
+// spans [-1, 2n + 1) in half cells.
+CellMapping doubled(CellMapping m) {
+  m.R *= 2.0F;
+  m.t *= 2.0F;
+  m.lo = -1.0F;
+  m.nx = 2.0F * m.nx + 1.0F;
+  m.ny = 2.0F * m.ny + 1.0F;
+  m.nz = 2.0F * m.nz + 1.0F;
+  return m;
+}
+
+GridShape half_cell_grid(const GridShape& grid) { return {2 * grid.nx + 2, 2 * grid.ny + 2, 2 * grid.nz + 2}; }
 
 // The reference loop, one point at a time. Eigen evaluates each row of R * p + t as
 // (R(i,0)*x + (R(i,1)*y + R(i,2)*z)) + t(i) in float without FMA under -march=x86-64-v2; the
 // AVX2 loop below does the same operations in the same order, which is what makes it bit-exact.
+// kGrown: the doubled mapping, whose cells start at -1; the cell is floor(u) + 1 there.
+template <bool kGrown>
 void count_scalar(const Eigen::Vector3f* first, const Eigen::Vector3f* last, const CellMapping& map,
                   const GridShape& grid, AreaOccupancy& out) {
   const auto nx = static_cast<std::size_t>(grid.nx);
   const auto nxy = nx * static_cast<std::size_t>(grid.ny);
+  const auto cell = [](float v) {
+    if constexpr (kGrown) return static_cast<std::size_t>(std::floor(v) + 1.0F);
+    else return static_cast<std::size_t>(v);
+  };
   for (const Eigen::Vector3f* p = first; p != last; ++p) {
     const Eigen::Vector3f u = map.R * *p + map.t;
     if (!map.inside(u)) continue;
-    const auto ix = static_cast<std::size_t>(u.x());
-    const auto iy = static_cast<std::size_t>(u.y());
-    const auto iz = static_cast<std::size_t>(u.z());
-    ++out.counts[ix + nx * iy + nxy * iz];
+    ++out.counts[cell(u.x()) + nx * cell(u.y()) + nxy * cell(u.z())];
     ++out.points_in_area;
   }
 }
@@ -65,6 +90,7 @@ void count_scalar(const Eigen::Vector3f* first, const Eigen::Vector3f* last, con
 struct RowMapping {
   float r[3][3];  // r[i][k] = R(i, k)
   float t[3];
+  float lo;
   float n[3];
   int nx, nxy;
 
@@ -73,6 +99,7 @@ struct RowMapping {
       for (int k = 0; k < 3; ++k) r[i][k] = m.R(i, k);
       t[i] = m.t(i);
     }
+    lo = m.lo;
     n[0] = m.nx;
     n[1] = m.ny;
     n[2] = m.nz;
@@ -84,7 +111,8 @@ struct RowMapping {
 // Eight points per step: three loads of 24 packed floats, split into x, y and z lanes, mapped and
 // tested in one go; only steps with a point inside touch the counts. "avx2" only, never "fma":
 // a fused multiply-add rounds once instead of twice and would move points on cell faces.
-// Returns the number of points of the first (n / 8) * 8 that were counted.
+// Returns the number of points of the first (n / 8) * 8 that were counted. kGrown as in count_scalar.
+template <bool kGrown>
 __attribute__((target("avx2"))) std::size_t count_avx2(const float* xyz, std::size_t n, const RowMapping& m,
                                                        std::uint32_t* counts) {
   // After the blends, lane k of x holds the x of point (0,3,6,1,4,7,2,5)[k]; y and z hold the
@@ -100,7 +128,7 @@ __attribute__((target("avx2"))) std::size_t count_avx2(const float* xyz, std::si
     t[i] = _mm256_set1_ps(m.t[i]);
     lim[i] = _mm256_set1_ps(m.n[i]);
   }
-  const __m256 zero = _mm256_setzero_ps();
+  const __m256 lo = _mm256_set1_ps(m.lo);
   const __m256i nx = _mm256_set1_epi32(m.nx);
   const __m256i nxy = _mm256_set1_epi32(m.nxy);
   alignas(32) std::int32_t cell[8];
@@ -119,11 +147,16 @@ __attribute__((target("avx2"))) std::size_t count_avx2(const float* xyz, std::si
       const __m256 yz = _mm256_add_ps(_mm256_mul_ps(r[i][1], y), _mm256_mul_ps(r[i][2], z));
       u[i] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(r[i][0], x), yz), t[i]);
       // Ordered comparisons: NaN is never inside, as in the scalar loop.
-      keep = _mm256_and_ps(keep, _mm256_and_ps(_mm256_cmp_ps(u[i], zero, _CMP_GE_OQ), _mm256_cmp_ps(u[i], lim[i], _CMP_LT_OQ)));
+      keep = _mm256_and_ps(keep, _mm256_and_ps(_mm256_cmp_ps(u[i], lo, _CMP_GE_OQ), _mm256_cmp_ps(u[i], lim[i], _CMP_LT_OQ)));
     }
     auto mask = static_cast<unsigned>(_mm256_movemask_ps(keep));
     if (mask == 0) continue;
-    // Truncation, as static_cast<std::size_t> on the non-negative values that are kept.
+    // Truncation, as static_cast<std::size_t> on the non-negative values that are kept; on the
+    // grown grid floor first (u may be in [-1, 0)), then the integer offset of one cell.
+    if constexpr (kGrown) {
+      const __m256 one = _mm256_set1_ps(1.0F);
+      for (auto& v : u) v = _mm256_add_ps(_mm256_floor_ps(v), one);
+    }
     const __m256i ix = _mm256_cvttps_epi32(u[0]);
     const __m256i iy = _mm256_cvttps_epi32(u[1]);
     const __m256i iz = _mm256_cvttps_epi32(u[2]);
@@ -151,36 +184,80 @@ bool use_avx2() {
 #endif
 }
 
-}  // namespace
-
-AreaOccupancy count_area_occupancy_scalar(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& W_T_S,
-                                          const AreaBox& area, const GridShape& grid) {
-  const CellMapping map(W_T_S, area, grid);
+// One pass over the points with `map` into the cells of `grid`, by the AVX2 loop where it runs.
+template <bool kGrown>
+AreaOccupancy count_cells(const std::vector<Eigen::Vector3f>& points, const CellMapping& map, const GridShape& grid,
+                          bool scalar_only) {
   AreaOccupancy out;
   out.counts.assign(grid.cells(), 0);
-  count_scalar(points.data(), points.data() + points.size(), map, grid, out);
-  return out;
-}
-
-AreaOccupancy count_area_occupancy(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& W_T_S,
-                                   const AreaBox& area, const GridShape& grid) {
+  std::size_t head = 0;
 #ifdef CBOSTM_OCCUPANCY_AVX2
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "the AVX2 loop reads points as packed floats");
   // The AVX2 loop indexes cells in int32; odd grids take the reference loop.
   const bool grid_fits = grid.nx > 0 && grid.ny > 0 && grid.nz > 0 && grid.cells() <= static_cast<std::size_t>(INT_MAX);
-  if (use_avx2() && grid_fits) {
-    const CellMapping map(W_T_S, area, grid);
-    AreaOccupancy out;
-    out.counts.assign(grid.cells(), 0);
-    const std::size_t head = points.size() / 8 * 8;
+  if (!scalar_only && use_avx2() && grid_fits) {
+    head = points.size() / 8 * 8;
     if (head > 0)
-      out.points_in_area = count_avx2(reinterpret_cast<const float*>(points.data()), points.size(),
-                                      RowMapping(map, grid), out.counts.data());
-    count_scalar(points.data() + head, points.data() + points.size(), map, grid, out);
-    return out;
+      out.points_in_area = count_avx2<kGrown>(reinterpret_cast<const float*>(points.data()), points.size(),
+                                              RowMapping(map, grid), out.counts.data());
   }
+#else
+  (void)scalar_only;
 #endif
-  return count_area_occupancy_scalar(points, W_T_S, area, grid);
+  count_scalar<kGrown>(points.data() + head, points.data() + points.size(), map, grid, out);
+  return out;
+}
+
+}  // namespace
+
+AreaOccupancy count_area_occupancy_scalar(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& W_T_S,
+                                          const AreaBox& area, const GridShape& grid) {
+  return count_cells<false>(points, CellMapping(W_T_S, area, grid), grid, true);
+}
+
+AreaOccupancy count_area_occupancy(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& W_T_S,
+                                   const AreaBox& area, const GridShape& grid) {
+  return count_cells<false>(points, CellMapping(W_T_S, area, grid), grid, false);
+}
+
+HalfCellOccupancy count_half_cell_occupancy(const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& W_T_S,
+                                            const AreaBox& area, const GridShape& grid) {
+  HalfCellOccupancy out{grid, half_cell_grid(grid), {}};
+  out.counts = count_cells<true>(points, doubled(CellMapping(W_T_S, area, grid)), out.fine, false).counts;
+  return out;
+}
+
+HalfCellOccupancy count_half_cell_occupancy_scalar(const std::vector<Eigen::Vector3f>& points,
+                                                   const Eigen::Isometry3d& W_T_S, const AreaBox& area,
+                                                   const GridShape& grid) {
+  HalfCellOccupancy out{grid, half_cell_grid(grid), {}};
+  out.counts = count_cells<true>(points, doubled(CellMapping(W_T_S, area, grid)), out.fine, true).counts;
+  return out;
+}
+
+AreaOccupancy shifted_occupancy(const HalfCellOccupancy& half, const Eigen::Vector3i& shift) {
+  if ((shift.array().abs() > 1).any())
+    throw Error(fmt::format("shifted_occupancy: shift ({}, {}, {}) half cells: each must be -1, 0 or 1", shift.x(),
+                            shift.y(), shift.z()));
+  const GridShape& g = half.grid;
+  const GridShape& f = half.fine;
+  AreaOccupancy out;
+  out.counts.assign(g.cells(), 0);
+  if (half.counts.size() != f.cells()) return out;
+  // Coarse cell c at shift s gathers half cells 2c + s + 1 and 2c + s + 2 along each axis.
+  const Eigen::Vector3i first = shift + Eigen::Vector3i::Ones();
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        const int fx = 2 * x + first.x(), fy = 2 * y + first.y(), fz = 2 * z + first.z();
+        std::uint32_t n = 0;
+        for (int dz = 0; dz < 2; ++dz)
+          for (int dy = 0; dy < 2; ++dy)
+            n += half.counts[f.index(fx, fy + dy, fz + dz)] + half.counts[f.index(fx + 1, fy + dy, fz + dz)];
+        out.counts[g.index(x, y, z)] = n;
+        out.points_in_area += n;
+      }
+  return out;
 }
 
 const char* occupancy_kernel() { return use_avx2() ? "avx2" : "scalar"; }

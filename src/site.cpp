@@ -128,7 +128,8 @@ PoseSpec parse_pose(const yaml::Reader& r, const YAML::Node& node) {
 
 ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
   r.expect_map(node, "object", {"id", "model", "area", "grid", "labels", "min_points", "min_area_points",
-                                "reject_below", "on_reject", "score", "states", "expect", "hinge", "pose"});
+                                "reject_below", "on_reject", "score", "shift_search", "states", "expect", "hinge",
+                                "pose"});
   ObjectSpec o;
   o.line = r.line(node);
   o.id = r.string(node, "id");
@@ -176,6 +177,14 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
     else if (s == "jaccard") o.scoring = Scoring::jaccard;
     else if (s == "discriminative") o.scoring = Scoring::discriminative;
     else r.fail(node["score"], "score", fmt::format("'{}' is not agreement, jaccard or discriminative", s));
+  }
+  if (node["shift_search"].IsDefined()) {
+    o.shift_search = r.boolean(node, "shift_search");
+    // The half-cell counts take 8x the cells (plus a border); keep them to a modest buffer.
+    const double half_cells = (2.0 * o.grid.nx + 2) * (2.0 * o.grid.ny + 2) * (2.0 * o.grid.nz + 2);
+    if (o.shift_search && half_cells > 16.0 * 1024 * 1024)
+      r.fail(node["shift_search"], "shift_search", fmt::format("grid [{}, {}, {}] is too fine for it", o.grid.nx,
+                                                               o.grid.ny, o.grid.nz));
   }
   if (const YAML::Node st = node["states"]; st.IsDefined()) {
     if (!st.IsMap()) r.fail(st, "states", "expected a map label -> state, e.g. { open_45: open }");

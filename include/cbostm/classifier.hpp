@@ -1,6 +1,7 @@
 #pragma once
 // Spatial template matching: the signature of an area against the templates of its object.
 #include <cbostm/frame.hpp>
+#include <cbostm/occupancy.hpp>
 #include <cbostm/site.hpp>
 #include <cbostm/template_store.hpp>
 
@@ -31,7 +32,10 @@ struct Classification {
   bool rejected = false;       // best score below the threshold
   double threshold = 0.0;      // the reject threshold in force
   std::size_t points = 0;      // points in the area
-  Signature signature;
+  Signature signature;         // at `shift`
+  // [half cells] along the area's x, y, z: where the area was read for the best template (shift
+  // search); zero without it.
+  Eigen::Vector3i shift = Eigen::Vector3i::Zero();
   std::optional<PoseEstimate> pose;
 };
 
@@ -59,6 +63,31 @@ using VoxelWeights = std::vector<float>;
                                                 const std::vector<const Template*>& templates,
                                                 double reject_threshold, const VoxelWeights* weights = nullptr);
 
+// The area's signature read at one shift (ShiftedSignature::shift in half cells along its axes).
+struct ShiftedSignature {
+  Eigen::Vector3i shift = Eigen::Vector3i::Zero();
+  Signature signature;
+};
+
+// The shift search's placements: x and y each at -1, 0 and +1 half cell (9), zero first. Shifts
+// along z too (27) measured no better (docs/method.md#shift-search).
+[[nodiscard]] const std::vector<Eigen::Vector3i>& search_shifts();
+
+// What a template's score loses per half cell of shift (L1), in voxels of the grid (times
+// 1 / cells): a shift must explain 5 more voxels than the area as it is. Without it a door leaf
+// read half a cell off passes for the next opening angle; 4 to 8 measured alike.
+inline constexpr double kShiftPenaltyVoxels = 5.0;
+
+// The signatures of `half` at every shift of search_shifts(), bits set from min_points.
+[[nodiscard]] std::vector<ShiftedSignature> shifted_signatures(const HalfCellOccupancy& half, std::uint32_t min_points);
+
+// As classify_signature, each template scoring its best over `candidates` (less the shift
+// penalty); the result carries the signature and the shift of the winning template's best.
+// `candidates` must not be empty.
+[[nodiscard]] Classification classify_shifted(const std::vector<ShiftedSignature>& candidates, std::size_t points,
+                                              const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                              double reject_threshold, const VoxelWeights* weights = nullptr);
+
 // Everything one object needs to be classified, worked out once from its templates: the reject
 // threshold in force and, for the discriminative score, the voxel weights.
 class ObjectMatcher {
@@ -66,7 +95,10 @@ class ObjectMatcher {
   ObjectMatcher(const ObjectSpec& object, std::vector<const Template*> templates);
 
   [[nodiscard]] Classification classify(const Signature& signature, std::size_t points) const;
-  // Registers, crops, voxelises and classifies in one go.
+  // With the shift search, from the half-cell counts of the area (whatever the site says).
+  [[nodiscard]] Classification classify(const HalfCellOccupancy& half) const;
+  // Registers, crops, voxelises and classifies in one go; searches shifts when the object's
+  // shift_search is on.
   [[nodiscard]] Classification classify(const Frame& frame, const Eigen::Isometry3d& W_T_S) const;
 
   [[nodiscard]] const ObjectSpec& object() const { return *object_; }

@@ -32,6 +32,30 @@ struct AreaOccupancy {
 // step, on CPUs with AVX2) or "scalar".
 [[nodiscard]] const char* occupancy_kernel();
 
+// The counts of an area on a grid twice as fine, over the area grown by half a cell on every side,
+// so that the area's own grid can be read off it moved by half a cell along its axes (the shift
+// search, docs/method.md#shift-search).
+struct HalfCellOccupancy {
+  GridShape grid;                     // the area's grid
+  GridShape fine;                     // 2nx+2 x 2ny+2 x 2nz+2 half cells; half cell 1 starts at the area's corner
+  std::vector<std::uint32_t> counts;  // points per half cell, index fine.index(x, y, z)
+};
+
+// One pass, by the same loop as count_area_occupancy (AVX2 where the CPU has it). A point's
+// half-cell coordinate is exactly twice its cell coordinate, so shifted_occupancy(.., zero) gives
+// exactly count_area_occupancy's counts.
+[[nodiscard]] HalfCellOccupancy count_half_cell_occupancy(const std::vector<Eigen::Vector3f>& points,
+                                                          const Eigen::Isometry3d& W_T_S, const AreaBox& area,
+                                                          const GridShape& grid);
+// The same by the portable loop, the reference for tests.
+[[nodiscard]] HalfCellOccupancy count_half_cell_occupancy_scalar(const std::vector<Eigen::Vector3f>& points,
+                                                                 const Eigen::Isometry3d& W_T_S, const AreaBox& area,
+                                                                 const GridShape& grid);
+
+// The counts of the area's grid moved by `shift` half cells along the area's x, y, z (each -1, 0
+// or 1; anything else throws cbostm::Error): each cell sums a block of 2x2x2 half cells.
+[[nodiscard]] AreaOccupancy shifted_occupancy(const HalfCellOccupancy& half, const Eigen::Vector3i& shift);
+
 // Bit i is set where counts[i] >= min_points (min_points >= 1).
 [[nodiscard]] Signature signature_from_counts(const std::vector<std::uint32_t>& counts, std::uint32_t min_points);
 

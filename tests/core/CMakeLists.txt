@@ -7,3 +7,4 @@ cbostm_add_test(test_core
   test_classifier.cpp
 )
 cbostm_add_test(test_occupancy_dispatch test_occupancy_dispatch.cpp)
+cbostm_add_test(test_shift_search test_shift_search.cpp)
