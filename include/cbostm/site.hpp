@@ -80,7 +80,7 @@ struct ObjectSpec {
   Scoring scoring = Scoring::agreement;
   // Match at the area moved by -1/0/+1 half cell along its x and y too, keeping each template's
   // best (site file key `shift_search`): absorbs a few centimetres of localisation error.
-  bool shift_search = false;
+  bool shift_search = true;
   // The object state estimator: label -> state (site file key `states`); a label not listed is its own state.
   std::map<std::string, std::string> states;
   std::optional<Expectation> expect;

@@ -142,8 +142,10 @@ TEST(ShiftSearch, SiteKeyIsABoolean) {
   std::string text = kSite;
   text.replace(text.find("shift_search: true"), 18, "shift_search: maybe");
   EXPECT_THROW((void)cbostm::load_site(dir.write("site.yaml", text)), cbostm::Error);
-  text.replace(text.find("shift_search: maybe"), 19, "min_points: 1");
+  text.replace(text.find("shift_search: maybe"), 19, "shift_search: false");
   EXPECT_FALSE(cbostm::load_site(dir.write("site.yaml", text)).objects[0].shift_search);
+  text.replace(text.find("shift_search: false"), 19, "min_points: 1");
+  EXPECT_TRUE(cbostm::load_site(dir.write("site.yaml", text)).objects[0].shift_search);  // the default
 }
 
 }  // namespace
