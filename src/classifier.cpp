@@ -224,6 +224,16 @@ Classification classify_shifted(const std::vector<ShiftedSignature>& candidates,
                                     });
   c.signature = candidates[k].signature;
   c.shift = candidates[k].shift;
+  // Rejection compares the unshifted best score with the threshold, as `reject_below: auto` derives
+  // it from unshifted templates: the best over nine placements would let an obstruction through.
+  const auto zero = std::find_if(candidates.begin(), candidates.end(),
+                                 [](const ShiftedSignature& s) { return s.shift.isZero(); });
+  const Signature& unshifted = zero != candidates.end() ? zero->signature : candidates[k].signature;
+  double plain = 0.0;
+  for (const Template* t : templates)
+    if (object.has_label(t->label)) plain = std::max(plain, match_score(unshifted, t->bits, object.scoring, weights));
+  c.rejected = plain < reject_threshold;
+  c.label = c.rejected ? object.on_reject : c.best_match;
   return c;
 }
 
