@@ -51,8 +51,9 @@ struct PoseOptions {
   // clutter at the bottom of a crop passes for a floor.
   bool rests_on_support = false;
   // With this or drop_support_plane on, the fitness counts only the points 3 cm or more above the floor.
-  // Also drop the floor's points (and 2.5 cm above it) before fitting. Off: measured worse for the box
-  // (27 of 99 frames over 5 deg against 4 of 50), as it cuts the bottom of the object too.
+  // Always drop the floor's points (up to 3 cm above it) before fitting. Off: measured worse for the box
+  // (27 of 99 frames over 5 deg against 4 of 50), as it cuts the bottom of the object too. A floor that
+  // is more than 30 % of the crop is dropped either way (a believed sensor pose tilts it in).
   bool drop_support_plane = false;
   std::optional<HingeConstraint> hinge;
 };

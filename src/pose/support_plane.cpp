@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace cbostm::pose_detail {
 
@@ -15,7 +16,7 @@ std::optional<SupportPlane> find_support_plane(const std::vector<Eigen::Vector3d
   if (points.size() < 20) return std::nullopt;
   double z0 = points.front().z();
   for (const auto& p : points) z0 = std::min(z0, p.z());
-  const double kMaxSlope = std::tan(6.0 * 3.14159265358979 / 180.0);
+  const double kMaxSlope = std::tan(6.0 * std::numbers::pi / 180.0);
   std::vector<std::size_t> bins(static_cast<std::size_t>(kLowest / kBin), 0);
   for (const auto& p : points) {
     const auto b = static_cast<std::size_t>((p.z() - z0) / kBin);
