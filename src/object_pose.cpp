@@ -11,18 +11,6 @@
 
 namespace cbostm {
 
-void write_reference_cloud(const std::filesystem::path& path, const std::vector<Eigen::Vector3f>& world_points,
-                           const Eigen::Isometry3d& W_T_O) {
-  Frame f;
-  const Eigen::Isometry3f O_T_W = W_T_O.inverse().cast<float>();
-  f.points.reserve(world_points.size());
-  for (const auto& p : world_points) f.points.push_back(O_T_W * p);
-  f.width = static_cast<std::uint32_t>(f.points.size());
-  f.height = 1;
-  f.W_T_S = W_T_O;
-  write_pcd(path, f, PcdEncoding::binary);
-}
-
 void write_reference_model(const std::filesystem::path& path, const Frame& model_in_O, const Eigen::Isometry3d& W_T_O) {
   Frame f;
   const bool normals = !model_in_O.normals.empty();
@@ -42,6 +30,16 @@ void write_reference_model(const std::filesystem::path& path, const Frame& model
   f.height = 1;
   f.W_T_S = W_T_O;
   write_pcd(path, f, PcdEncoding::binary);
+}
+
+void write_reference_cloud(const std::filesystem::path& path, const std::vector<Eigen::Vector3f>& world_points,
+                           const Eigen::Isometry3d& W_T_O) {
+  Frame cloud;
+  cloud.source = path.string();
+  const Eigen::Isometry3f O_T_W = W_T_O.inverse().cast<float>();
+  cloud.points.reserve(world_points.size());
+  for (const auto& p : world_points) cloud.points.push_back(O_T_W * p);
+  write_reference_model(path, cloud, W_T_O);
 }
 
 ObjectPoser::ObjectPoser() = default;
@@ -71,25 +69,31 @@ const PoseEstimator& ObjectPoser::estimator_for(const ObjectSpec& object, const 
   return *estimators_.emplace(key, std::move(est)).first->second;
 }
 
+const Template* ObjectPoser::choose_reference(const ObjectSpec& object, const std::string& best_match,
+                                              const std::vector<const Template*>& templates,
+                                              ReferenceFallback fallback) {
+  const std::string& wanted = object.hinge ? object.labels.front() : best_match;
+  for (const Template* t : templates)
+    if (!t->reference.empty() && t->label == wanted) return t;
+  if (object.hinge) return nullptr;
+  for (const Template* t : templates)
+    if (!t->reference.empty() &&
+        (fallback == ReferenceFallback::any_label || object.state_of(t->label) == object.state_of(wanted)))
+      return t;
+  return nullptr;
+}
+
+Eigen::Isometry3d ObjectPoser::reference_pose(const ObjectSpec& object, const Template& t) {
+  return estimator_for(object, t).reference().W_T_O;
+}
+
 std::string ObjectPoser::attach(Classification& c, const ObjectSpec& object,
                                 const std::vector<const Template*>& templates, const Frame& frame,
                                 const Eigen::Isometry3d& W_T_S) {
-  // Which reference: the closed leaf for hinged objects, else one of the winning label, else any.
-  const Template* chosen = nullptr;
-  const std::string& wanted = object.hinge ? object.labels.front() : c.best_match;
-  for (const Template* t : templates)
-    if (!t->reference.empty() && t->label == wanted) {
-      chosen = t;
-      break;
-    }
-  if (!chosen && !object.hinge)
-    for (const Template* t : templates)
-      if (!t->reference.empty()) {
-        chosen = t;
-        break;
-      }
+  const Template* chosen = choose_reference(object, c.best_match, templates, ReferenceFallback::any_label);
   if (!chosen)
-    return object.hinge ? fmt::format("no reference of '{}' (the closed leaf) recorded", wanted) : "no reference recorded";
+    return object.hinge ? fmt::format("no reference of '{}' (the closed leaf) recorded", object.labels.front())
+                        : "no reference recorded";
   const std::optional<Eigen::Vector3d> viewpoint =
       object.pose.viewpoint ? std::optional<Eigen::Vector3d>(W_T_S.translation()) : std::nullopt;
   const PoseResult r =

@@ -27,8 +27,20 @@ void write_reference_cloud(const std::filesystem::path& path, const std::vector<
 // model's source when fewer than 10 points are left.
 void write_reference_model(const std::filesystem::path& path, const Frame& model_in_O, const Eigen::Isometry3d& W_T_O);
 
+// Which template's reference a pose is fitted to when the winning label's template has none.
+enum class ReferenceFallback {
+  any_label,   // any template of the object with a reference (the same object in another pose)
+  same_state,  // only one of a label with the winner's state (a missing object's wall gives no pose)
+};
+
 class ObjectPoser {
  public:
+  // The template whose reference a classification is fitted to: for hinged objects one of the first
+  // label (the closed leaf), else one of the winning label, else per `fallback`; nullptr if none.
+  [[nodiscard]] static const Template* choose_reference(const ObjectSpec& object, const std::string& best_match,
+                                                        const std::vector<const Template*>& templates,
+                                                        ReferenceFallback fallback);
+
   ObjectPoser();
   ~ObjectPoser();
   ObjectPoser(const ObjectPoser&) = delete;
@@ -39,6 +51,9 @@ class ObjectPoser {
   // Hinged objects use the reference of their first label (the closed leaf) and report the angle.
   std::string attach(Classification& c, const ObjectSpec& object, const std::vector<const Template*>& templates,
                      const Frame& frame, const Eigen::Isometry3d& W_T_S);
+
+  // Where O stood in `t`'s reference (its W_T_O), read once with the reference.
+  [[nodiscard]] Eigen::Isometry3d reference_pose(const ObjectSpec& object, const Template& t);
 
  private:
   const PoseEstimator& estimator_for(const ObjectSpec& object, const Template& t);

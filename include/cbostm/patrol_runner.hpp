@@ -14,7 +14,6 @@
 #include <cbostm/site.hpp>
 #include <cbostm/template_store.hpp>
 
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,7 +68,6 @@ class PatrolRunner {
   std::optional<SiteClassifier> classifier_;  // rebuilt when the store reloads, for fresh thresholds
   AnomalyDetector detector_;
   ObjectPoser poser_;
-  std::map<std::filesystem::path, Eigen::Isometry3d> reference_W_T_O_;  // VIEWPOINT of each reference cloud read
 };
 
 // The key the map knows a frame by: its absolute, lexically normal path.

@@ -48,35 +48,20 @@ std::optional<Eigen::Isometry3d> PatrolRunner::estimate_pose(Classification& c, 
                                                              std::string& why) {
   why.clear();
   if (c.rejected) return std::nullopt;  // none of the object's known shapes: nothing to fit a reference to
-  // The reference: the closed leaf for hinged objects, else one of the winning label, else one of a
-  // label with the same state (not any, as ObjectPoser would: a missing extinguisher's wall fits the
-  // present one's reference well enough to give a pose). Handed over alone, so its W_T_O is known.
+  // The reference of the winning label, else only one of a label with the same state (not any, as
+  // classify does: a missing extinguisher's wall fits the present one's reference well enough to
+  // give a pose). Handed over alone, so the pose it stands for is known.
   const std::vector<const Template*> templates = store_.for_object(spec.id);
-  const std::string& wanted = spec.hinge ? spec.labels.front() : c.best_match;
-  const Template* chosen = nullptr;
-  for (const Template* t : templates)
-    if (!t->reference.empty() && t->label == wanted) {
-      chosen = t;
-      break;
-    }
-  if (!chosen && !spec.hinge)
-    for (const Template* t : templates)
-      if (!t->reference.empty() && spec.state_of(t->label) == spec.state_of(wanted)) {
-        chosen = t;
-        break;
-      }
+  const Template* chosen = ObjectPoser::choose_reference(spec, c.best_match, templates, ReferenceFallback::same_state);
   if (!chosen) {
     const auto has_reference = [](const Template* t) { return !t->reference.empty(); };
     if (spec.hinge && std::any_of(templates.begin(), templates.end(), has_reference))
-      why = fmt::format("no reference of '{}' (the closed leaf) recorded", wanted);
+      why = fmt::format("no reference of '{}' (the closed leaf) recorded", spec.labels.front());
     return std::nullopt;
   }
   try {
-    auto it = reference_W_T_O_.find(chosen->reference);
-    if (it == reference_W_T_O_.end())  // a reference cloud's VIEWPOINT is the W_T_O it was recorded at
-      it = reference_W_T_O_.emplace(chosen->reference, read_frame(chosen->reference).W_T_S).first;
     why = poser_.attach(c, spec, {chosen}, frame, W_T_S);
-    if (why.empty()) return it->second;
+    if (why.empty()) return poser_.reference_pose(spec, *chosen);
   } catch (const Error& e) {
     why = e.what();
   }

@@ -104,20 +104,13 @@ void attach_dataset_references(const std::filesystem::path& dataset, std::vector
   }
 }
 
-// Per object with a reference: the symmetries to score against when the estimate lists none (a
-// model read from a file carries none), from the reference cloud when all the object's templates
-// share one; empty otherwise.
-std::map<std::string, std::vector<Eigen::Isometry3d>> reference_symmetries(
+// The objects that have a reference on at least one template: their poses are scored.
+std::set<std::string> objects_with_reference(
     const std::map<std::string, std::vector<const cbostm::Template*>>& by_object) {
-  std::map<std::string, std::vector<Eigen::Isometry3d>> out;
-  for (const auto& [object, templates] : by_object) {
-    std::set<std::filesystem::path> refs;
+  std::set<std::string> out;
+  for (const auto& [object, templates] : by_object)
     for (const cbostm::Template* t : templates)
-      if (!t->reference.empty()) refs.insert(t->reference);
-    if (refs.empty()) continue;
-    out[object] = refs.size() == 1 ? cbostm::model_symmetries(cbostm::read_frame(*refs.begin()).points)
-                                   : std::vector<Eigen::Isometry3d>{};
-  }
+      if (!t->reference.empty()) out.insert(object);
   return out;
 }
 
@@ -165,7 +158,7 @@ void run(const EvalOptions& o) {
       throw cbostm::Error(fmt::format("{}: no templates for object {}", dataset.string(), item.object_id));
 
   // Poses are scored for the objects with a reference, on frames whose truth has a pose or an angle.
-  const auto symmetries = reference_symmetries(by_object);
+  const std::set<std::string> posed = objects_with_reference(by_object);
   PoserPool posers;
 
   std::vector<cbostm::Prediction> predictions(test.size());
@@ -177,7 +170,7 @@ void run(const EvalOptions& o) {
     const cbostm::Frame frame = cbostm::read_frame(test[i].file);
     auto c = matchers.at(obj.id).classify(frame, frame.W_T_S);
     predictions[i] = {relative_to(test[i].file, dataset), obj.id, obj.model, test[i].label, c.label, c.score};
-    if (const auto sym = symmetries.find(obj.id); sym != symmetries.end()) {
+    if (posed.contains(obj.id)) {
       const cbostm::PoseTruth truth = cbostm::read_pose_truth(cbostm::truth_sidecar_of(test[i].file));
       if (!truth.empty()) {
         auto poser = posers.take();
@@ -185,8 +178,9 @@ void run(const EvalOptions& o) {
         const std::string reason = poser->attach(c, obj, by_object.at(obj.id), frame, W_T_S);
         posers.give(std::move(poser));
         const cbostm::PoseEstimate* est = c.pose ? &*c.pose : nullptr;
-        cbostm::PoseObservation p =
-            cbostm::score_pose(truth, est, reason, est && !est->symmetries.empty() ? est->symmetries : sym->second);
+        // The estimate carries the symmetries ObjectPoser found in its reference when it loaded it.
+        cbostm::PoseObservation p = cbostm::score_pose(truth, est, reason, est ? est->symmetries
+                                                                             : std::vector<Eigen::Isometry3d>{});
         p.file = predictions[i].file;
         p.object = obj.id;
         p.model = obj.model;
