@@ -7,6 +7,7 @@ configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/include/cbostm/version.hpp @
 target_sources(cbostm PRIVATE
   area.cpp
   classifier.cpp
+  scoring_choice.cpp
   dataset.cpp
   json.cpp
   object_pose.cpp

@@ -238,31 +238,35 @@ Classification classify_shifted(const std::vector<ShiftedSignature>& candidates,
 }
 
 ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Template*> templates)
-    : object_(&object), templates_(std::move(templates)) {
-  if (object.scoring == Scoring::discriminative) weights_ = learn_voxel_weights(object, templates_);
+    : object_(object), templates_(std::move(templates)) {
+  if (object_.scoring == Scoring::automatic) {
+    choice_ = choose_scoring(object_, templates_);
+    object_.scoring = choice_->scoring;
+  }
+  if (object_.scoring == Scoring::discriminative) weights_ = learn_voxel_weights(object_, templates_);
   const VoxelWeights* w = weights_.empty() ? nullptr : &weights_;
-  if (object.reject_below.kind == RejectRule::Kind::fixed) threshold_ = object.reject_below.threshold;
-  if (object.reject_below.kind == RejectRule::Kind::automatic) {
-    const auto t = auto_reject_threshold(object, templates_, w);
+  if (object_.reject_below.kind == RejectRule::Kind::fixed) threshold_ = object_.reject_below.threshold;
+  if (object_.reject_below.kind == RejectRule::Kind::automatic) {
+    const auto t = auto_reject_threshold(object_, templates_, w);
     auto_unavailable_ = !t.has_value();
     threshold_ = t.value_or(0.0);
   }
 }
 
 Classification ObjectMatcher::classify(const Signature& signature, std::size_t points) const {
-  return classify_signature(signature, points, *object_, templates_, threshold_, weights_.empty() ? nullptr : &weights_);
+  return classify_signature(signature, points, object_, templates_, threshold_, weights_.empty() ? nullptr : &weights_);
 }
 
 Classification ObjectMatcher::classify(const HalfCellOccupancy& half) const {
   const AreaOccupancy zero = shifted_occupancy(half, Eigen::Vector3i::Zero());
-  return classify_shifted(shifted_signatures(half, object_->min_points), zero.points_in_area, *object_, templates_,
+  return classify_shifted(shifted_signatures(half, object_.min_points), zero.points_in_area, object_, templates_,
                           threshold_, weights_.empty() ? nullptr : &weights_);
 }
 
 Classification ObjectMatcher::classify(const Frame& frame, const Eigen::Isometry3d& W_T_S) const {
-  if (object_->shift_search) return classify(count_half_cell_occupancy(frame.points, W_T_S, object_->area, object_->grid));
-  const AreaOccupancy occ = count_area_occupancy(frame.points, W_T_S, object_->area, object_->grid);
-  return classify(signature_from_counts(occ.counts, object_->min_points), occ.points_in_area);
+  if (object_.shift_search) return classify(count_half_cell_occupancy(frame.points, W_T_S, object_.area, object_.grid));
+  const AreaOccupancy occ = count_area_occupancy(frame.points, W_T_S, object_.area, object_.grid);
+  return classify(signature_from_counts(occ.counts, object_.min_points), occ.points_in_area);
 }
 
 SiteClassifier::SiteClassifier(const Site& site, TemplateStore& store) : site_(site), store_(store) { refresh(); }
@@ -277,6 +281,11 @@ void SiteClassifier::refresh() {
 double SiteClassifier::threshold(const std::string& object_id) const {
   const auto it = matchers_.find(object_id);
   return it == matchers_.end() ? 0.0 : it->second.threshold();
+}
+
+const ObjectMatcher* SiteClassifier::matcher(const std::string& object_id) const {
+  const auto it = matchers_.find(object_id);
+  return it == matchers_.end() || it->second.templates().empty() ? nullptr : &it->second;
 }
 
 Classification SiteClassifier::classify_object(const Frame& frame, const Eigen::Isometry3d& W_T_S,

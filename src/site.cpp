@@ -176,7 +176,8 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
     if (s == "agreement") o.scoring = Scoring::agreement;
     else if (s == "jaccard") o.scoring = Scoring::jaccard;
     else if (s == "discriminative") o.scoring = Scoring::discriminative;
-    else r.fail(node["score"], "score", fmt::format("'{}' is not agreement, jaccard or discriminative", s));
+    else if (s == "auto") o.scoring = Scoring::automatic;
+    else r.fail(node["score"], "score", fmt::format("'{}' is not auto, agreement, jaccard or discriminative", s));
   }
   if (node["shift_search"].IsDefined()) {
     o.shift_search = r.boolean(node, "shift_search");
@@ -223,6 +224,7 @@ const char* to_string(Scoring s) {
   switch (s) {
     case Scoring::jaccard: return "jaccard";
     case Scoring::discriminative: return "discriminative";
+    case Scoring::automatic: return "auto";
     default: return "agreement";
   }
 }

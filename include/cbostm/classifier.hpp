@@ -2,6 +2,7 @@
 // Spatial template matching: the signature of an area against the templates of its object.
 #include <cbostm/frame.hpp>
 #include <cbostm/occupancy.hpp>
+#include <cbostm/scoring_choice.hpp>
 #include <cbostm/site.hpp>
 #include <cbostm/template_store.hpp>
 
@@ -46,7 +47,8 @@ using VoxelWeights = std::vector<float>;
 [[nodiscard]] VoxelWeights learn_voxel_weights(const ObjectSpec& object, const std::vector<const Template*>& templates);
 
 // Score of signature `s` against template bits `t` (same size) under `scoring`, in [0, 1].
-// Scoring::discriminative needs `weights` (one per bit); without them it is the agreement score.
+// Scoring::discriminative needs `weights` (one per bit); without them it is the agreement score, as
+// is Scoring::automatic (ObjectMatcher resolves it first).
 [[nodiscard]] double match_score(const Signature& s, const Signature& t, Scoring scoring,
                                  const VoxelWeights* weights = nullptr);
 
@@ -88,8 +90,9 @@ inline constexpr double kShiftPenaltyVoxels = 5.0;
                                               const ObjectSpec& object, const std::vector<const Template*>& templates,
                                               double reject_threshold, const VoxelWeights* weights = nullptr);
 
-// Everything one object needs to be classified, worked out once from its templates: the reject
-// threshold in force and, for the discriminative score, the voxel weights.
+// Everything one object needs to be classified, worked out once from its templates: the score
+// (`auto` resolved by choose_scoring), the reject threshold in force and, for the discriminative
+// score, the voxel weights.
 class ObjectMatcher {
  public:
   ObjectMatcher(const ObjectSpec& object, std::vector<const Template*> templates);
@@ -101,14 +104,18 @@ class ObjectMatcher {
   // shift_search is on.
   [[nodiscard]] Classification classify(const Frame& frame, const Eigen::Isometry3d& W_T_S) const;
 
-  [[nodiscard]] const ObjectSpec& object() const { return *object_; }
+  // The object as the site gives it, but with `scoring` resolved (never Scoring::automatic).
+  [[nodiscard]] const ObjectSpec& object() const { return object_; }
+  // How `score: auto` was resolved; nullopt when the site names the score.
+  [[nodiscard]] const std::optional<ScoringChoice>& scoring_choice() const { return choice_; }
   [[nodiscard]] const std::vector<const Template*>& templates() const { return templates_; }
   [[nodiscard]] double threshold() const { return threshold_; }
   // True when reject_below is auto but no label has two templates, so nothing is rejected.
   [[nodiscard]] bool auto_threshold_unavailable() const { return auto_unavailable_; }
 
  private:
-  const ObjectSpec* object_;
+  ObjectSpec object_;
+  std::optional<ScoringChoice> choice_;
   std::vector<const Template*> templates_;
   VoxelWeights weights_;
   double threshold_ = 0.0;
@@ -131,6 +138,8 @@ class SiteClassifier {
   [[nodiscard]] Classification classify_object(const Frame& frame, const Eigen::Isometry3d& W_T_S,
                                                const ObjectSpec& object);
   [[nodiscard]] double threshold(const std::string& object_id) const;
+  // The matcher of an object with templates; nullptr for one without (or unknown).
+  [[nodiscard]] const ObjectMatcher* matcher(const std::string& object_id) const;
 
  private:
   const Site& site_;

@@ -53,6 +53,8 @@ class PatrolRunner {
   PatrolOutcome skip(const std::filesystem::path& frame, double stamp, const std::string& reason);
 
   [[nodiscard]] const AnomalyDetector& detector() const { return detector_; }
+  // The classifier of the templates loaded now (its matchers tell how `score: auto` was resolved).
+  [[nodiscard]] const SiteClassifier& classifier() const { return *classifier_; }
 
  private:
   void restore_tracks();  // the detector as the map has it (at start, and after a failed commit)

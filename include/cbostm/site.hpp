@@ -17,6 +17,7 @@ enum class Scoring {
   agreement,  // the seed's: fraction of all N bits on which the two agree (1-1 and 0-0)
   jaccard,    // occupied-weighted: |A and B| / |A or B|, blind to the many empty cells
   discriminative,  // agreement with each voxel weighted by how much it tells the labels apart
+  automatic,  // site file `auto`: one of the three, chosen per object from its templates (choose_scoring)
 };
 [[nodiscard]] const char* to_string(Scoring s);
 
@@ -77,7 +78,7 @@ struct ObjectSpec {
   std::uint32_t min_area_points = 20;
   RejectRule reject_below;
   std::string on_reject = "unknown";  // a label of `labels`, or "unknown"
-  Scoring scoring = Scoring::agreement;
+  Scoring scoring = Scoring::automatic;
   // Match at the area moved by -1/0/+1 half cell along its x and y too, keeping each template's
   // best (site file key `shift_search`): absorbs a few centimetres of localisation error.
   bool shift_search = true;

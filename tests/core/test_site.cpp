@@ -67,6 +67,7 @@ TEST(Site, LoadsTheDocumentedSchema) {
   EXPECT_DOUBLE_EQ(ext.reject_below.threshold, 0.9);
   EXPECT_EQ(ext.on_reject, "obstructed");
   EXPECT_EQ(ext.scoring, cbostm::Scoring::jaccard);
+  EXPECT_EQ(door.scoring, cbostm::Scoring::automatic);  // no `score:`: chosen from the templates
   EXPECT_EQ(ext.area.rpy_deg, Eigen::Vector3d::Zero());
   // rpy [-90, 0, -90] puts the optical z axis (forward) along the base's x axis.
   const Eigen::Isometry3d R_T_S = site.robot("r1").R_T_S;
@@ -87,7 +88,7 @@ TEST(Site, ErrorsNameFileLineAndKey) {
       {"center: [4.0, 2.0, 1.05]", "center: [4.0, two, 1.05]", ":7: center: expected a number, found 'two'"},
       {"reject_below: 0.9", "reject_below: 1.5", ":18: reject_below: 1.5 is outside [0, 1]"},
       {"on_reject: obstructed", "on_reject: blocked", ":19: on_reject: 'blocked' is not one of the labels"},
-      {"score: jaccard", "score: hamming", ":20: score: 'hamming' is not agreement, jaccard or discriminative"},
+      {"score: jaccard", "score: hamming", ":20: score: 'hamming' is not auto, agreement, jaccard or discriminative"},
       {"id: ext_1", "id: door_101", "object 'door_101' is defined twice"},
       {"labels: [present, missing, obstructed]", "labels: [present, present]", "label 'present' appears twice"},
       {"labels: [present, missing, obstructed]", "labels: present", ":17: labels: expected a non-empty list"},

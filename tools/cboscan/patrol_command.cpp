@@ -59,6 +59,7 @@ class Loop {
        cbostm::PatrolConfig config)
       : o_(o), site_(site), store_(store), runner_(site, store, map, std::move(config)) {
     report_store_problems();
+    report_scoring();
   }
 
   void frame(const cbostm::PatrolFrameInfo& info) {
@@ -66,6 +67,7 @@ class Loop {
       if (!o_.quiet) fmt::print(stderr, "cboscan: patrol: templates reloaded: {} in {}\n", store_.all().size(),
                                 store_.dir().string());
       report_store_problems();
+      report_scoring();
     }
     const cbostm::PatrolOutcome r = runner_.process(info);
     count(r, info.path);
@@ -115,6 +117,14 @@ class Loop {
   void report_store_problems() {
     for (const auto& p : store_.problems())
       if (reported_.insert(p).second) fmt::print(stderr, "cboscan: patrol: template refused: {}\n", p);
+  }
+
+  // What `score: auto` chose for each object, at start and after each reload.
+  void report_scoring() {
+    if (o_.quiet) return;
+    for (const auto& obj : site_.objects)
+      if (const auto* m = runner_.classifier().matcher(obj.id); m && m->scoring_choice())
+        fmt::print(stderr, "cboscan: patrol: {}: score auto: {}\n", obj.id, m->scoring_choice()->summary());
   }
 
   const PatrolOptions& o_;
