@@ -100,6 +100,12 @@ std::string ObjectPoser::attach(Classification& c, const ObjectSpec& object,
       estimator_for(object, *chosen).estimate(crop_to_area(frame.points, W_T_S, object.area), viewpoint, object.area);
   if (!r.ok()) return r.reason;
   c.pose = r.pose;
+  // A measured opening tells 6 deg ajar from 12 deg where cells of 20 cm cannot (docs/pose.md).
+  if (object.hinge && c.pose->angle_deg && !c.rejected)
+    if (const auto label = object.hinge->label_at(*c.pose->angle_deg)) {
+      c.label_from_angle = true;
+      c.label = *label;
+    }
   return {};
 }
 

@@ -199,12 +199,23 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
   }
   if (const YAML::Node ex = node["expect"]; ex.IsDefined()) o.expect = parse_expect(r, ex, o);
   if (const YAML::Node h = node["hinge"]; h.IsDefined()) {
-    r.expect_map(h, "hinge", {"point", "axis"});
+    r.expect_map(h, "hinge", {"point", "axis", "angles"});
     Hinge hinge;
     hinge.point = r.vec3(h, "point");
     hinge.axis = r.vec3(h, "axis");
     if (hinge.axis.norm() < 1e-9) r.fail(h["axis"], "hinge.axis", "must not be zero");
     hinge.axis.normalize();
+    if (const YAML::Node a = h["angles"]; a.IsDefined()) {
+      if (!a.IsMap() || a.size() < 2)
+        r.fail(a, "hinge.angles", "expected a map of two or more labels -> opening in degrees, e.g. { closed: 0, open: 90 }");
+      for (const auto& kv : a) {
+        const std::string label = kv.first.Scalar();
+        if (!o.has_label(label)) r.fail(kv.first, "hinge.angles", fmt::format("'{}' is not one of the labels", label));
+        const double deg = r.as_number(kv.second, "hinge.angles");
+        if (!(std::abs(deg) <= 360.0)) r.fail(kv.second, "hinge.angles", fmt::format("{} is not an angle in degrees", deg));
+        hinge.angles.emplace_back(label, deg);
+      }
+    }
     o.hinge = hinge;
   }
   if (const YAML::Node p = node["pose"]; p.IsDefined()) o.pose = parse_pose(r, p);
@@ -227,6 +238,14 @@ const char* to_string(Scoring s) {
     case Scoring::automatic: return "auto";
     default: return "agreement";
   }
+}
+
+std::optional<std::string> Hinge::label_at(double deg) const {
+  if (angles.empty()) return std::nullopt;
+  const auto nearest = std::min_element(angles.begin(), angles.end(), [&](const auto& a, const auto& b) {
+    return std::abs(a.second - deg) < std::abs(b.second - deg);
+  });
+  return nearest->first;
 }
 
 bool ObjectSpec::has_label(const std::string& label) const {

@@ -38,6 +38,9 @@ struct Classification {
   // search); zero without it.
   Eigen::Vector3i shift = Eigen::Vector3i::Zero();
   std::optional<PoseEstimate> pose;
+  // `label` comes from the pose's opening angle (the object's hinge.angles), not from the best
+  // template, which `best_match` still names.
+  bool label_from_angle = false;
 };
 
 // Per-voxel weights for Scoring::discriminative, learnt from an object's templates: the variance

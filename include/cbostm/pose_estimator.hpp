@@ -28,6 +28,10 @@ struct HingeConstraint {
   double min_deg = -5.0;  // searched range of the opening angle
   double max_deg = 95.0;
   double step_deg = 5.0;  // spacing of the starting angles
+  // Measure the opening as the angle between the leaf's plane and the wall's (beside and above the
+  // leaf, beyond its reach) when both are seen: unlike the fit against the site's hinge it does
+  // not move with an error in the believed sensor pose (src/pose/hinge_wall_angle.hpp).
+  bool angle_from_wall = true;
 };
 
 struct PoseOptions {
@@ -64,6 +68,10 @@ struct PoseResult {
   std::size_t points = 0;            // after thinning (and dropping the floor)
   std::size_t support_points = 0;    // dropped as the floor under the object (drop_support_plane)
   double converged_step = 0.0;       // [m] last ICP update of the chosen hypothesis
+  // Hinged leaf: the angle was measured against the wall (else by the fit against the hinge, and
+  // `wall_reason` says why not).
+  bool angle_from_wall = false;
+  std::string wall_reason;
   // The equally good poses of a symmetric reference, the reported one first (size 1 if none).
   std::vector<Eigen::Isometry3d> equivalent;
   [[nodiscard]] bool ok() const { return pose.has_value(); }

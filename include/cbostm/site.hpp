@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cbostm {
@@ -55,6 +56,11 @@ struct Expectation {
 struct Hinge {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // [m] a point on the axis, world frame
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit direction, world frame; opening is positive about it
+  // The opening [deg] each label stands for (site file `hinge.angles`), in the file's order. With
+  // them, a measured opening angle decides the label: the one whose angle is nearest.
+  std::vector<std::pair<std::string, double>> angles;
+  // The label whose angle is nearest `deg` (the first on a tie); nullopt without `angles`.
+  [[nodiscard]] std::optional<std::string> label_at(double deg) const;
 };
 
 // How an object's pose is searched for (site file key `pose`); see docs/pose.md.

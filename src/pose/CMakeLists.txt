@@ -3,6 +3,7 @@ target_sources(cbostm PRIVATE
   normals.cpp
   point_to_plane.cpp
   pose_angles.cpp
+  hinge_wall_angle.cpp
   pose_estimator.cpp
   pose_reference.cpp
   rotation_hypotheses.cpp

@@ -1,3 +1,4 @@
+#include "hinge_wall_angle.hpp"
 #include "normals.hpp"
 #include "point_to_plane.hpp"
 #include "rotation_hypotheses.hpp"
@@ -83,6 +84,8 @@ struct PoseEstimator::Impl {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // of the reference, in O
   double diameter = 0.0;                               // [m] of the reference's bounding box
   pose_detail::HingeModel hinge;
+  std::optional<pose_detail::LeafGeometry> leaf;  // hinged: the closed leaf, for the angle against the wall
+  double wall_offset_deg = 0.0;  // the angle against the wall a reference that shows its wall has when closed
 
   static PreparedReference prepare(const PoseReference& ref, const PoseOptions& options) {
     std::vector<Eigen::Vector3d> points, normals;
@@ -117,6 +120,17 @@ struct PoseEstimator::Impl {
       hinge.point = options.hinge->hinge.point;
       hinge.axis = options.hinge->hinge.axis.normalized();
       hinge.W_T_O0 = reference.W_T_O;
+      if (options.hinge->angle_from_wall) {
+        std::vector<Eigen::Vector3d> closed;
+        closed.reserve(prepared.points.size());
+        for (const auto& p : prepared.points) closed.push_back(reference.W_T_O * p);
+        leaf = pose_detail::leaf_geometry(closed, options.hinge->hinge);
+        // A recorded reference holds the wall too: the leaf is then part of `closed` and its own
+        // angle against that wall (a leaf hung a little askew) is what "closed" measures.
+        std::string ignored;
+        if (leaf)
+          if (const auto a = pose_detail::hinge_wall_angle(closed, *leaf, ignored)) wall_offset_deg = a->angle_deg;
+      }
     }
   }
 
@@ -188,6 +202,30 @@ struct PoseEstimator::Impl {
     PoseResult result;
     const pose_detail::Viewpoint vp = viewpoint ? &*viewpoint : nullptr;
     std::vector<Eigen::Vector3d> pts = pose_detail::voxel_thin(world_points, options.voxel);
+    std::optional<pose_detail::WallAngle> wall;
+    if (leaf) {
+      wall = pose_detail::hinge_wall_angle(pts, *leaf, result.wall_reason);
+      if (wall && !(wall->angle_deg - wall_offset_deg >= options.hinge->min_deg - 10.0 &&
+                    wall->angle_deg - wall_offset_deg <= options.hinge->max_deg + 10.0)) {
+        result.wall_reason = fmt::format("the angle against the wall, {:.1f} deg, is outside the hinge's range",
+                                         wall->angle_deg - wall_offset_deg);
+        wall.reset();
+      }
+    }
+    // The pose of a hinged leaf from its angle against the wall alone (the fit against the hinge
+    // failed: a believed sensor pose off by a few centimetres puts the leaf away from the hinge).
+    auto from_wall = [&](PoseResult& r) {
+      PoseEstimate pose;
+      const double theta = wall->angle_deg - wall_offset_deg;
+      pose.W_T_O = hinge.W_T_O(theta * kDeg);
+      pose.fitness = wall->leaf_fitness;
+      pose.angle_deg = theta;
+      r.pose = pose;
+      r.reason.clear();
+      r.angle_from_wall = true;
+      r.equivalent = {pose.W_T_O};
+      return r;
+    };
     std::optional<pose_detail::SupportPlane> support;
     if (!options.hinge) support = pose_detail::find_support_plane(pts, diameter);
     // A floor that makes up much of the crop (the believed sensor pose tilts it in) would hold the
@@ -199,7 +237,7 @@ struct PoseEstimator::Impl {
     if (pts.size() < options.min_points) {
       result.reason = fmt::format("too few points: {} after thinning to {:.3f} m voxels, need {}", pts.size(),
                                   options.voxel, options.min_points);
-      return result;
+      return wall ? from_wall(result) : result;
     }
     Eigen::Vector3d c_obs = Eigen::Vector3d::Zero();
     for (const auto& p : pts) c_obs += p;
@@ -252,7 +290,7 @@ struct PoseEstimator::Impl {
     if (best.last.translation > kConvergedMetres || best.last.rotation > kConvergedRadians) {
       result.reason = fmt::format("did not converge: last step {:.1f} mm, {:.2f} deg after {} iterations",
                                   best.last.translation * 1e3, best.last.rotation / kDeg, options.iterations);
-      return result;
+      return wall ? from_wall(result) : result;
     }
     // The floor kept in the crop is no part of the object: the fitness counts the points above it.
     pose_detail::Fit fit = best.fit;
@@ -266,7 +304,7 @@ struct PoseEstimator::Impl {
     if (fit.fitness < options.min_fitness) {
       result.reason = fmt::format("fitness too low: {:.2f} of {} points within {:.3f} m of the reference, need {:.2f}",
                                   fit.fitness, pts.size(), options.inlier_distance, options.min_fitness);
-      return result;
+      return wall ? from_wall(result) : result;
     }
 
     // Symmetric reference: report the equivalent pose whose rotation is nearest the reference's.
@@ -286,6 +324,12 @@ struct PoseEstimator::Impl {
     else pose.symmetries = reference.symmetries;
     result.pose = pose;
     result.equivalent = std::move(equivalent);
+    if (wall) {
+      const double fitness = pose.fitness, rmse = pose.rmse;
+      from_wall(result);
+      result.pose->fitness = fitness;  // of the fit against the hinge, which did pass
+      result.pose->rmse = rmse;
+    }
     return result;
   }
 };

@@ -50,6 +50,8 @@ PatrolSummary write_patrol(const PatrolOptions& o) {
   const World world = standard_world(o.scenes, o.robots, o.seed, o.noise);
   detail::prepare_output(o.out, o.force);
   write_file_atomically(o.out / "site.yaml", site_yaml(world));
+  // Models of the objects that have one (the doors' leaves): `cboscan record --reference-model`.
+  detail::write_references(o.out, world);
   PatrolSummary summary;
 
   // Templates, recorded before the patrol. A dataset's train/ split takes each label at its nominal

@@ -57,8 +57,14 @@ std::string site_yaml(const World& world) {
     if (o.model == Model::extinguisher) y += "    reject_below: auto\n    on_reject: obstructed\n";
     if (const std::optional<Hinge> h = object_hinge(o)) {  // the leaf frame O turns about it; opening is positive
       auto n = [](double v) { return std::abs(v) < 5e-7 ? 0.0 : v; };  // no "-0"
-      y += fmt::format("    hinge: {{ point: [{:.6g}, {:.6g}, {:.6g}], axis: [{:.6g}, {:.6g}, {:.6g}] }}\n", n(h->point.x()),
-                       n(h->point.y()), n(h->point.z()), n(h->axis.x()), n(h->axis.y()), n(h->axis.z()));
+      // A door's labels name the nearest of 0, 22.5, ..., 90 deg: a measured opening picks the label.
+      std::string angles;
+      if (o.model == Model::door)
+        for (std::size_t i = 0; i < o.labels.size(); ++i)
+          angles += fmt::format("{}{}: {:g}", i ? ", " : ", angles: { ", o.labels[i], 22.5 * static_cast<double>(i));
+      if (!angles.empty()) angles += " }";
+      y += fmt::format("    hinge: {{ point: [{:.6g}, {:.6g}, {:.6g}], axis: [{:.6g}, {:.6g}, {:.6g}]{} }}\n", n(h->point.x()),
+                       n(h->point.y()), n(h->point.z()), n(h->axis.x()), n(h->axis.y()), n(h->axis.z()), angles);
     }
     // An upright chair turns about z; its legs and backrest are thinner than the noise spreads their points.
     if (o.model == Model::chair) y += "    pose: { search: yaw, viewpoint: false }\n";

@@ -103,6 +103,40 @@ TEST(Site, ErrorsNameFileLineAndKey) {
   }
 }
 
+TEST(Site, HingeAnglesNameLabelsAndPickTheNearest) {
+  TempDir dir;
+  const std::string hinged = replaced(
+      kValidSite, "    on_reject: unknown\n",
+      "    on_reject: unknown\n    hinge: { point: [3.35, 2.0, 0], axis: [0, 0, 1], angles: { closed: 0, open_22.5: 22.5, "
+      "open_45: 45, open_67.5: 67.5, open_90: 90 } }\n");
+  const cbostm::Site site = cbostm::load_site(dir.write("site.yaml", hinged));
+  const auto& hinge = site.object("door_101").hinge;
+  ASSERT_TRUE(hinge.has_value());
+  ASSERT_EQ(hinge->angles.size(), 5U);
+  EXPECT_EQ(hinge->angles[1], (std::pair<std::string, double>{"open_22.5", 22.5}));
+  EXPECT_EQ(hinge->label_at(6.8), "closed");   // a door 6.8 deg ajar
+  EXPECT_EQ(hinge->label_at(12.0), "open_22.5");
+  EXPECT_EQ(hinge->label_at(-3.0), "closed");
+  EXPECT_EQ(hinge->label_at(120.0), "open_90");
+  EXPECT_FALSE(cbostm::Hinge{}.label_at(10.0).has_value());
+
+  const std::string base = "hinge: { point: [3.35, 2.0, 0], axis: [0, 0, 1], angles: { closed: 0, open_90: 90 } }";
+  const std::string with = replaced(kValidSite, "    on_reject: unknown\n", "    on_reject: unknown\n    " + base + "\n");
+  struct Case {
+    std::string to, expect;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"angles: { closed: 0, ajar: 10 }", ":13: hinge.angles: 'ajar' is not one of the labels"},
+           {"angles: { closed: 0 }", "hinge.angles: expected a map of two or more labels"},
+           {"angles: [0, 90]", "hinge.angles: expected a map"},
+           {"angles: { closed: 0, open_90: wide }", "hinge.angles: expected a number"},
+           {"angels: { closed: 0, open_90: 90 }", "angels: unknown key"},
+       }) {
+    const std::string msg = load_error(replaced(with, "angles: { closed: 0, open_90: 90 }", c.to));
+    EXPECT_NE(msg.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << msg;
+  }
+}
+
 TEST(Site, EmptyOrMissingFileIsAnError) {
   EXPECT_NE(load_error("").find("empty"), std::string::npos);
   EXPECT_NE(load_error("objects: []\n").find("non-empty list"), std::string::npos);

@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <regex>
+
 
 namespace cbostm {
 namespace {
@@ -23,7 +25,8 @@ TEST(EvalPoseCli, SynthDoorAndBoxGetPoseErrors) {
       << slurp(dir / "stderr.txt");
   EXPECT_TRUE(std::filesystem::exists(data / "references" / "door_101.pcd"));
   EXPECT_TRUE(std::filesystem::exists(data / "references" / "box_401.pcd"));
-  EXPECT_THAT(slurp(data / "site.yaml"), HasSubstr("hinge: { point: [1.6, 4.16, 0], axis: [0, 0, 1] }"));
+  EXPECT_THAT(slurp(data / "site.yaml"), HasSubstr("hinge: { point: [1.6, 4.16, 0], axis: [0, 0, 1], angles: { closed: 0, "
+                                                      "open_22.5: 22.5, open_45: 45, open_67.5: 67.5, open_90: 90 } }"));
 
   // As cboscan sees the frames: from the pose the robot believes (3 cm / 1.5 deg localisation error).
   ASSERT_EQ(run("eval '" + data.string() + "' --jobs 2 --out '" + out.string() + "'", dir), 0)
@@ -37,8 +40,15 @@ TEST(EvalPoseCli, SynthDoorAndBoxGetPoseErrors) {
   EXPECT_THAT(box, HasSubstr("\"frames\":4"));
   const double door_angle = number_after(door, "angle_deg", "median");
   ASSERT_TRUE(std::isfinite(door_angle)) << door;
-  EXPECT_LT(door_angle, 5.0) << door;  // measured 3.9
+  // Measured against the wall beside the leaf: 0.30 median, 1.18 p95 (3.9 median against the hinge alone).
+  EXPECT_LT(door_angle, 1.5) << door;
+  EXPECT_LT(number_after(door, "angle_deg", "p95"), 4.0) << door;
   EXPECT_TRUE(std::isfinite(number_after(box, "rotation_deg", "median"))) << box;
+  // The site's hinge.angles let the measured opening pick the door's label (a door 6 deg ajar and
+  // one 12 deg open fill the same 19 cm cells): 39 of 40 right, against 34 from the voxels alone.
+  std::smatch accuracy;
+  ASSERT_TRUE(std::regex_search(json, accuracy, std::regex("\"door\":\\{[^}]*?\"accuracy\":([0-9.]+)"))) << json;
+  EXPECT_GE(std::stod(accuracy[1].str()), 0.9) << json;
 
   // With the true sensor pose of each frame the errors are the estimator's own.
   ASSERT_EQ(run("eval '" + data.string() + "' --jobs 2 --sensor-truth --out '" + exact.string() + "'", dir), 0)

@@ -110,13 +110,7 @@ int main(int argc, char** argv) {
   auto run = [&](const synth::ObjectSetup& object, const PoseEstimator& estimator, const std::string& key,
                  const synth::ObjectState& state, std::uint64_t frame_seed, const std::vector<Eigen::Isometry3d>& sym,
                  const std::optional<Hinge>& hinge, const Eigen::Isometry3d& W_T_O_closed) {
-    synth::FrameRequest req;
-    req.object = object.id;
-    req.label = state.label;
-    req.robot = world.robots[frame_seed % world.robots.size()].name;
-    req.seed = frame_seed;
-    req.state = state;
-    const synth::SynthFrame f = synth::render_object_frame(world, req);
+    const synth::SynthFrame f = test::render_state(world, object, state, frame_seed);
     const Eigen::Isometry3d W_T_S = believed ? f.frame.W_T_S : f.truth.sensor_pose;
     const std::vector<Eigen::Vector3f> crop = crop_to_area(f.frame.points, W_T_S, object.area);
     const auto t0 = std::chrono::steady_clock::now();
@@ -194,11 +188,9 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "door") {
     for (const char* id : {"door_101", "door_102"}) {
       const synth::ObjectSetup& door = world.object(id);
-      std::mt19937_64 closed_rng(1);
-      const synth::ObjectState closed = synth::sample_state(door, "closed", synth::Split::train, closed_rng);
-      PoseReference ref = test::door_leaf_reference(door.hinge_left);
-      ref.W_T_O = *closed.W_T_O;
-      const Hinge hinge{ref.W_T_O.translation(), door.W_T_F.linear() * Eigen::Vector3d(0, 0, door.hinge_left ? 1 : -1)};
+      const test::HingedDoor hinged = test::hinged_door(door);
+      const PoseReference& ref = hinged.reference;
+      const Hinge& hinge = hinged.hinge;
       PoseOptions options;
       options.drop_support_plane = drop_floor;
     options.rests_on_support = rests;
@@ -207,15 +199,8 @@ int main(int argc, char** argv) {
       else options.hinge = HingeConstraint{hinge};
       const PoseEstimator estimator(ref, options);
       for (int i = 0; i < frames / 2; ++i) {
-        synth::ObjectState st = closed;
-        st.angle_deg = 90.0 * uniform(rng);
-        const int nearest = static_cast<int>(std::lround(st.angle_deg / 22.5));
-        st.label = door.labels[static_cast<std::size_t>(nearest)];
-        Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-        turn.linear() = Eigen::AngleAxisd(st.angle_deg * std::numbers::pi / 180.0, hinge.axis).toRotationMatrix();
-        turn.translation() = hinge.point - turn.linear() * hinge.point;
-        st.W_T_O = turn * *closed.W_T_O;
-        run(door, estimator, "door", st, ++frame_seed, {}, hinge, *closed.W_T_O);
+        const synth::ObjectState st = hinged.opened(door, 90.0 * uniform(rng));
+        run(door, estimator, "door", st, ++frame_seed, {}, hinge, ref.W_T_O);
       }
     }
   }

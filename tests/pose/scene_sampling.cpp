@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 namespace cbostm::test {
 namespace {
@@ -84,6 +85,38 @@ PoseReference door_leaf_reference(bool hinge_left, double spacing) {
   } : +[](const Eigen::Vector3d& c) { return c.x() < 0.0 && c.x() > -0.80 && c.z() < 2.05 && std::abs(c.y()) < 0.1; });
   ref.source = hinge_left ? "synth door leaf (left hinge)" : "synth door leaf (right hinge)";
   return ref;
+}
+
+HingedDoor hinged_door(const synth::ObjectSetup& door) {
+  HingedDoor d;
+  std::mt19937_64 closed_rng(1);
+  d.closed = synth::sample_state(door, "closed", synth::Split::train, closed_rng);
+  d.reference = door_leaf_reference(door.hinge_left);
+  d.reference.W_T_O = *d.closed.W_T_O;
+  d.hinge = Hinge{d.reference.W_T_O.translation(), door.W_T_F.linear() * Eigen::Vector3d(0, 0, door.hinge_left ? 1 : -1), {}};
+  return d;
+}
+
+synth::ObjectState HingedDoor::opened(const synth::ObjectSetup& door, double angle_deg) const {
+  synth::ObjectState st = closed;
+  st.angle_deg = angle_deg;
+  st.label = door.labels[static_cast<std::size_t>(std::lround(angle_deg / 22.5))];
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.linear() = Eigen::AngleAxisd(angle_deg * std::numbers::pi / 180.0, hinge.axis).toRotationMatrix();
+  turn.translation() = hinge.point - turn.linear() * hinge.point;
+  st.W_T_O = turn * *closed.W_T_O;
+  return st;
+}
+
+synth::SynthFrame render_state(const synth::World& world, const synth::ObjectSetup& object,
+                               const synth::ObjectState& state, std::uint64_t seed) {
+  synth::FrameRequest req;
+  req.object = object.id;
+  req.label = state.label;
+  req.seed = seed;
+  req.robot = world.robots[seed % world.robots.size()].name;
+  req.state = state;
+  return synth::render_object_frame(world, req);
 }
 
 }  // namespace cbostm::test

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <test_frames.hpp>
 
+#include <algorithm>
 #include <numbers>
 #include <random>
 
@@ -45,6 +46,15 @@ std::vector<Eigen::Vector3f> visible_model(const PoseReference& ref, const Eigen
     if (n.dot(eye - p) > 0.0) out.push_back(p.cast<float>());
   }
   return out;
+}
+
+// A door at `W_T_F` opened `angle_deg`, seen from 2.7 m in front of it and a little aside.
+Frame rendered_door(const Eigen::Isometry3d& W_T_F, double angle_deg, const synth::DoorGeometry& g, std::uint64_t seed) {
+  synth::Scene scene;
+  synth::add_door(scene, W_T_F, angle_deg, g);
+  const Eigen::Isometry3d W_T_S = test::look_at(W_T_F * Eigen::Vector3d(0.6, -2.7, 1.05), W_T_F * Eigen::Vector3d(0, 0.3, 1.0));
+  std::mt19937_64 rng(seed);
+  return synth::render(scene, W_T_S, synth::SensorModel{}, rng);
 }
 
 TEST(PoseEstimator, RecoversKnownRotationsOfAnAsymmetricShape) {
@@ -136,13 +146,7 @@ TEST(PoseEstimator, SimulatedFramesThatNeedTheViewCoverage) {
   for (int i = 1; i <= 104; ++i) {
     const synth::ObjectState state = synth::sample_state(box, "present", synth::Split::test, rng);
     if (i != 55 && i != 104) continue;
-    synth::FrameRequest req;
-    req.object = box.id;
-    req.label = state.label;
-    req.seed = 100000 + static_cast<std::uint64_t>(i);
-    req.robot = world.robots[req.seed % world.robots.size()].name;
-    req.state = state;
-    const synth::SynthFrame f = synth::render_object_frame(world, req);
+    const synth::SynthFrame f = test::render_state(world, box, state, 100000 + static_cast<std::uint64_t>(i));
     const Eigen::Isometry3d& W_T_S = f.truth.sensor_pose;
     const PoseResult r = estimator.estimate(crop_to_area(f.frame.points, W_T_S, box.area), W_T_S.translation(), box.area);
     ASSERT_TRUE(r.ok()) << "frame " << i << ": " << r.reason;
@@ -218,11 +222,11 @@ TEST(PoseEstimator, IsDeterministic) {
 }
 
 TEST(HingeAngle, IsTheTurnAboutTheAxisWithItsSign) {
-  const Hinge up{{1.0, 2.0, 0.0}, {0, 0, 1}};
+  const Hinge up{{1.0, 2.0, 0.0}, {0, 0, 1}, {}};
   const Eigen::Isometry3d closed = pose_from_xyz_rpy_deg({1.0, 2.0, 0.0}, {0, 0, 90});
   const Eigen::Isometry3d open = pose_from_xyz_rpy_deg({1.0, 2.0, 0.0}, {0, 0, 121});
   EXPECT_NEAR(hinge_angle_deg(open, closed, up), 31.0, 1e-9);
-  EXPECT_NEAR(hinge_angle_deg(open, closed, Hinge{up.point, {0, 0, -1}}), -31.0, 1e-9);
+  EXPECT_NEAR(hinge_angle_deg(open, closed, Hinge{up.point, {0, 0, -1}, {}}), -31.0, 1e-9);
   // A tilt off the axis does not count as opening.
   const Eigen::Isometry3d tilted = pose_from_xyz_rpy_deg({1.0, 2.0, 0.0}, {2, 1, 121});
   EXPECT_NEAR(hinge_angle_deg(tilted, closed, up), 31.0, 0.1);
@@ -233,18 +237,14 @@ TEST(HingeAngle, DoorLeafAngleFromRenderedFrames) {
   const Eigen::Isometry3d W_T_F = pose_from_xyz_rpy_deg({2.0, 0.0, 0.0}, {0, 0, 0});
   PoseReference ref = test::door_leaf_reference(true);
   ref.W_T_O = synth::door_leaf_pose(W_T_F, 0.0, g);
-  const Hinge hinge{ref.W_T_O.translation(), Eigen::Vector3d::UnitZ()};
+  const Hinge hinge{ref.W_T_O.translation(), Eigen::Vector3d::UnitZ(), {}};
   PoseOptions options;
   options.hinge = HingeConstraint{hinge};
   options.min_fitness = 0.25;  // the crop holds the door frame too
   const PoseEstimator estimator(ref, options);
   int k = 0;
   for (double truth : {0.0, 7.0, 31.0, 58.0, 88.0}) {
-    synth::Scene scene;
-    synth::add_door(scene, W_T_F, truth, g);
-    const Eigen::Isometry3d W_T_S = test::look_at(W_T_F * Eigen::Vector3d(0.6, -2.7, 1.05), W_T_F * Eigen::Vector3d(0, 0.3, 1.0));
-    std::mt19937_64 rng(100 + k++);
-    const Frame f = synth::render(scene, W_T_S, synth::SensorModel{}, rng);
+    const Frame f = rendered_door(W_T_F, truth, g, 100 + static_cast<std::uint64_t>(k++));
     AreaBox area;
     area.center = W_T_F * Eigen::Vector3d(0.03, 0.40, 1.125);
     area.size = {1.3, 1.3, 2.15};
@@ -254,6 +254,65 @@ TEST(HingeAngle, DoorLeafAngleFromRenderedFrames) {
     EXPECT_NEAR(*r.pose->angle_deg, truth, 2.0);
     EXPECT_NEAR(hinge_angle_deg(r.pose->W_T_O, ref.W_T_O, hinge), *r.pose->angle_deg, 1e-6);
   }
+}
+
+// Simulated frames of the hall's door, registered by the robot's BELIEVED pose (localisation noise
+// of 3 cm and 1.5 deg per stop, plus each robot's mount bias): fitted against the site's hinge the
+// opening is off by the frame's error; measured against the wall beside the leaf it is not.
+TEST(HingeAngle, AgainstTheWallSurvivesTheBelievedSensorPose) {
+  const synth::World world = synth::standard_world();
+  const synth::ObjectSetup& door = world.object("door_101");
+  const test::HingedDoor hinged = test::hinged_door(door);
+  const PoseReference& ref = hinged.reference;
+  const Hinge& hinge = hinged.hinge;
+  PoseOptions options;
+  options.min_fitness = 0.25;
+  options.hinge = HingeConstraint{hinge};
+  const PoseEstimator against_wall(ref, options);
+  options.hinge->angle_from_wall = false;
+  const PoseEstimator against_hinge(ref, options);
+
+  std::vector<double> wall_error, hinge_error;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(0.0, 90.0);
+  for (int i = 0; i < 16; ++i) {
+    const synth::ObjectState st = hinged.opened(door, angle(rng));
+    const synth::SynthFrame f = test::render_state(world, door, st, 7000 + static_cast<std::uint64_t>(i));
+    const std::vector<Eigen::Vector3f> crop = crop_to_area(f.frame.points, f.frame.W_T_S, door.area);  // believed
+    const PoseResult w = against_wall.estimate(crop);
+    ASSERT_TRUE(w.ok()) << "frame " << i << ": " << w.reason;
+    EXPECT_TRUE(w.angle_from_wall) << "frame " << i << ": " << w.wall_reason;
+    wall_error.push_back(std::abs(*w.pose->angle_deg - st.angle_deg));
+    EXPECT_NEAR(hinge_angle_deg(w.pose->W_T_O, ref.W_T_O, hinge), *w.pose->angle_deg, 1e-6);
+    const PoseResult h = against_hinge.estimate(crop);
+    hinge_error.push_back(h.ok() ? std::abs(*h.pose->angle_deg - st.angle_deg) : 90.0);
+  }
+  std::sort(wall_error.begin(), wall_error.end());
+  std::sort(hinge_error.begin(), hinge_error.end());
+  EXPECT_LT(wall_error[8], 1.0);    // median
+  EXPECT_LT(wall_error[14], 3.0);   // all but the worst
+  EXPECT_GT(hinge_error[8], 2.0 * wall_error[8]) << "the believed pose should hurt the fit against the hinge";
+}
+
+TEST(HingeAngle, WithoutTheWallInViewTheFitAgainstTheHingeIsKeptAndSaysWhy) {
+  const synth::DoorGeometry g;
+  const Eigen::Isometry3d W_T_F = pose_from_xyz_rpy_deg({2.0, 0.0, 0.0}, {0, 0, 0});
+  PoseReference ref = test::door_leaf_reference(true);
+  ref.W_T_O = synth::door_leaf_pose(W_T_F, 0.0, g);
+  PoseOptions options;
+  options.hinge = HingeConstraint{Hinge{ref.W_T_O.translation(), Eigen::Vector3d::UnitZ(), {}}};
+  options.min_fitness = 0.25;
+  const PoseEstimator estimator(ref, options);
+  const Frame f = rendered_door(W_T_F, 31.0, g, 3);
+  // A crop of the leaf's swing alone: no wall beyond its reach, none above it.
+  AreaBox area;
+  area.center = W_T_F * Eigen::Vector3d(0.45, 0.45, 1.0);
+  area.size = {0.85, 0.85, 1.8};
+  const PoseResult r = estimator.estimate(crop_to_area(f.points, f.W_T_S, area));
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_FALSE(r.angle_from_wall);
+  EXPECT_NE(r.wall_reason.find("wall"), std::string::npos) << r.wall_reason;
+  EXPECT_NEAR(*r.pose->angle_deg, 31.0, 2.0);
 }
 
 TEST(PoseReference, RecordedReferenceFindsItsOwnRecordingAndATurnOfIt) {

@@ -50,6 +50,7 @@ std::string json_line(const std::string& file, const cbostm::Classification& c) 
     w.end_object();
     if (c.pose->angle_deg) w.key("angle").value(*c.pose->angle_deg);
   }
+  w.key("label_from").value(c.label_from_angle ? "angle" : "templates");
   w.end_object();
   return w.str();
 }
@@ -86,6 +87,7 @@ void run(const ClassifyOptions& o) {
                    xyz.z(), rpy.x(), rpy.y(), rpy.z(), c.pose->fitness);
         if (c.pose->angle_deg) fmt::print("  angle {:.1f} deg", *c.pose->angle_deg);
       }
+      if (c.label_from_angle && c.label != c.best_match) fmt::print("  (label from the angle; best template {})", c.best_match);
       fmt::print("\n");
     }
   }

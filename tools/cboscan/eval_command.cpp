@@ -170,23 +170,29 @@ void run(const EvalOptions& o) {
     const cbostm::ObjectSpec& obj = site.object(test[i].object_id);
     const cbostm::Frame frame = cbostm::read_frame(test[i].file);
     auto c = matchers.at(obj.id).classify(frame, frame.W_T_S);
-    predictions[i] = {relative_to(test[i].file, dataset), obj.id, obj.model, test[i].label, c.label, c.score};
+    // Poses for the objects with a reference: scored where the truth has one, and for a hinge with
+    // `angles` they also decide the label, so they run before the prediction is taken.
+    std::optional<std::string> pose_reason;
+    cbostm::PoseTruth truth;
     if (posed.contains(obj.id)) {
-      const cbostm::PoseTruth truth = cbostm::read_pose_truth(cbostm::truth_sidecar_of(test[i].file));
-      if (!truth.empty()) {
+      truth = cbostm::read_pose_truth(cbostm::truth_sidecar_of(test[i].file));
+      if (!truth.empty() || (obj.hinge && !obj.hinge->angles.empty())) {
         auto poser = posers.take();
         const Eigen::Isometry3d W_T_S = o.sensor_truth && truth.W_T_S ? *truth.W_T_S : frame.W_T_S;
-        const std::string reason = poser->attach(c, obj, by_object.at(obj.id), frame, W_T_S);
+        pose_reason = poser->attach(c, obj, by_object.at(obj.id), frame, W_T_S);
         posers.give(std::move(poser));
-        const cbostm::PoseEstimate* est = c.pose ? &*c.pose : nullptr;
-        // The estimate carries the symmetries ObjectPoser found in its reference when it loaded it.
-        cbostm::PoseObservation p = cbostm::score_pose(truth, est, reason, est ? est->symmetries
-                                                                             : std::vector<Eigen::Isometry3d>{});
-        p.file = predictions[i].file;
-        p.object = obj.id;
-        p.model = obj.model;
-        pose_of[i] = std::move(p);
       }
+    }
+    predictions[i] = {relative_to(test[i].file, dataset), obj.id, obj.model, test[i].label, c.label, c.score};
+    if (pose_reason && !truth.empty()) {
+      const cbostm::PoseEstimate* est = c.pose ? &*c.pose : nullptr;
+      // The estimate carries the symmetries ObjectPoser found in its reference when it loaded it.
+      cbostm::PoseObservation p = cbostm::score_pose(truth, est, *pose_reason, est ? est->symmetries
+                                                                                 : std::vector<Eigen::Isometry3d>{});
+      p.file = predictions[i].file;
+      p.object = obj.id;
+      p.model = obj.model;
+      pose_of[i] = std::move(p);
     }
     const std::lock_guard lock(bar_mutex);
     bar.tick(predictions[i].file);
@@ -234,7 +240,8 @@ void add_eval_command(CLI::App& app) {
   cmd->add_flag("--json", opts->json, "Print the metrics as JSON");
   cmd->add_flag("--sensor-truth", opts->sensor_truth,
                 "Estimate poses from the true sensor pose in each frame's truth (sensor_pose) instead of its "
-                "VIEWPOINT, to measure the estimator without the localisation error (classification unchanged)");
+                "VIEWPOINT, to measure the estimator without the localisation error (the voxels still use the "
+                "VIEWPOINT; a label taken from a hinge angle follows the pose)");
   cmd->add_option("--jobs", opts->jobs, "Worker threads (default: all cores)");
   cmd->callback([opts] { run(*opts); });
 }

@@ -4,6 +4,8 @@
 //   DIR/train/<object>/<label>/<robot>_<n>.pcd  + <robot>_<n>.truth.yaml beside each frame
 //   DIR/test/<object>/<label>/<robot>_<n>.pcd   + truth
 //   DIR/synth.yaml                              how it was made (seed, counts, true robot mounts)
+//   DIR/references/<object>.pcd                 a model (points, outward normals in O; VIEWPOINT =
+//                                               W_T_O) of each object that has one, for poses
 //   DIR/preview/<object>_<label>.png            with `preview`: one depth image per state
 // and patrol streams for the semantic map: time-ordered visits of the robots to the objects whose
 // states change at known times.
@@ -69,7 +71,7 @@ struct PatrolSummary {
   std::size_t changes = 0;
 };
 
-// Writes DIR/site.yaml, DIR/templates-train/<object>/<label>/*.pcd (+ truth), the stream
+// Writes DIR/site.yaml, DIR/references/<object>.pcd, DIR/templates-train/<object>/<label>/*.pcd (+ truth), the stream
 // DIR/stream/<robot>/<stamp>.pcd (+ truth) in time order, and DIR/stream/changes.yaml listing each
 // state change (time, object, from, to). Robots take the objects in turns, each starting at a
 // different one.
