@@ -1,5 +1,7 @@
 #include <cbostm/dataset.hpp>
 
+#include <map>
+
 #include <cbostm/error.hpp>
 #include <cbostm/site.hpp>
 
@@ -35,6 +37,21 @@ std::vector<LabelledFrame> list_split(const std::filesystem::path& dataset, cons
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.file < b.file; });
   return out;
+}
+
+void attach_dataset_references(const std::filesystem::path& dataset, std::vector<Template>& templates) {
+  std::map<std::string, std::filesystem::path> found;  // by object; empty: it has none
+  for (auto& t : templates) {
+    auto it = found.find(t.object_id);
+    if (it == found.end()) {
+      const std::filesystem::path ref = dataset / "references" / (t.object_id + ".pcd");
+      std::error_code ec;
+      it = found.emplace(t.object_id, std::filesystem::is_regular_file(ref, ec) ? std::filesystem::absolute(ref)
+                                                                                : std::filesystem::path())
+               .first;
+    }
+    if (!it->second.empty()) t.reference = it->second;
+  }
 }
 
 }  // namespace cbostm

@@ -5,6 +5,7 @@
 #include <cbostm/dataset.hpp>
 #include <cbostm/error.hpp>
 #include <cbostm/io.hpp>
+#include <cbostm/object_pose.hpp>
 #include <cbostm/occupancy.hpp>
 #include <cbostm/recorder.hpp>
 #include <cbostm/site.hpp>
@@ -95,6 +96,7 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
   }
   for (const auto& o : site.objects) {
     ObjectPeers& p = peers.at(o.id);
+    attach_dataset_references(dataset, p.templates);
     std::set<std::string> seen;
     for (const auto& t : p.templates) seen.insert(t.label);
     for (const auto& l : o.labels)
@@ -124,6 +126,7 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
 
   // Test split: each frame through each method, timed from the loaded frame to the label.
   log(fmt::format("classifying {} test frames", test_all.size()));
+  ObjectPoser poser;
   for (const auto& item : test_all) {
     const ObjectSpec& obj = site.object(item.object_id);
     ObjectPeers& p = peers.at(obj.id);
@@ -138,7 +141,9 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
     const std::string file = dataset_relative(item.file, dataset);
 
     auto t0 = Clock::now();
-    const auto c = p.matcher->classify(frame, frame.W_T_S);
+    auto c = p.matcher->classify(frame, frame.W_T_S);
+    // As `cboscan classify` does: a hinged object with label angles takes its label from its opening.
+    if (obj.hinge && !obj.hinge->angles.empty()) (void)poser.attach(c, obj, p.matcher->templates(), frame, frame.W_T_S);
     cbo.frame_seconds.push_back(seconds_since(t0));
     cbo.predictions.push_back({file, obj.id, obj.model, item.label, c.label, c.score});
 

@@ -87,23 +87,6 @@ class PoserPool {
   std::vector<std::unique_ptr<cbostm::ObjectPoser>> free_;
 };
 
-// DATASET/references/<object>.pcd (a model in O, VIEWPOINT = W_T_O) for the templates recorded from
-// train/, so that eval can estimate poses.
-void attach_dataset_references(const std::filesystem::path& dataset, std::vector<cbostm::Template>& templates) {
-  std::map<std::string, std::filesystem::path> found;
-  for (auto& t : templates) {
-    auto it = found.find(t.object_id);
-    if (it == found.end()) {
-      const std::filesystem::path ref = dataset / "references" / (t.object_id + ".pcd");
-      std::error_code ec;
-      it = found.emplace(t.object_id, std::filesystem::is_regular_file(ref, ec) ? std::filesystem::absolute(ref)
-                                                                                : std::filesystem::path())
-               .first;
-    }
-    if (!it->second.empty()) t.reference = it->second;
-  }
-}
-
 // The objects that have a reference on at least one template: their poses are scored.
 std::set<std::string> objects_with_reference(
     const std::map<std::string, std::vector<const cbostm::Template*>>& by_object) {
@@ -142,7 +125,7 @@ void run(const EvalOptions& o) {
       bar.tick(templates[i].source);
     });
     bar.finish();
-    attach_dataset_references(dataset, templates);
+    cbostm::attach_dataset_references(dataset, templates);
   }
 
   std::map<std::string, std::vector<const cbostm::Template*>> by_object;
