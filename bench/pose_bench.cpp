@@ -1,12 +1,16 @@
 // One pose estimate of a box crop from a simulated 640x480 Astra frame (box 0.40 x 0.30 x 0.25 m at
 // ~2.6 m, tilted), ours against PCL's ICP. The refinements start from the same pose, 6 deg
 // and 3 cm off the truth; each run checks its own result (counters rot_err_deg, pos_err_cm).
+// And a door's opening (the hall's door_101 at 30 deg, cropped by the robot's believed pose), fitted
+// against the hinge alone and measured against the wall as well (counter angle_err_deg).
 //
 //   pose_bench --benchmark_filter=. --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <cbostm/occupancy.hpp>
 #include <cbostm/pose.hpp>
 #include <cbostm/pose_estimator.hpp>
 #include <cbostm/synth/objects.hpp>
+#include <cbostm/synth/reference_models.hpp>
+#include <cbostm/synth/world.hpp>
 #include <cbostm/synth/render.hpp>
 
 #include <benchmark/benchmark.h>
@@ -166,6 +170,60 @@ void BM_PCL_ICP_RefineOnly(benchmark::State& state) {
   run_pcl(state, icp);
 }
 BENCHMARK(BM_PCL_ICP_RefineOnly)->Unit(benchmark::kMillisecond);
+
+struct DoorCase {
+  synth::World world = synth::standard_world();
+  const synth::ObjectSetup& door = world.object("door_101");
+  PoseReference reference;
+  Hinge hinge;
+  std::vector<Eigen::Vector3f> crop;
+  double truth_deg = 30.0;
+
+  DoorCase() {
+    const synth::ReferenceModel model = *synth::reference_model(door);
+    reference.points = model.points;
+    reference.normals = model.normals;
+    reference.outward_normals = true;
+    reference.W_T_O = model.W_T_O;
+    reference.source = "door_101 leaf";
+    hinge = *synth::object_hinge(door);
+    synth::FrameRequest req;
+    req.object = door.id;
+    req.label = "open_22.5";
+    req.seed = 11;
+    req.robot = world.robots.front().name;
+    std::mt19937_64 rng(3);
+    req.state = synth::sample_state(door, "closed", synth::Split::train, rng);
+    req.state->angle_deg = truth_deg;
+    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+    turn.linear() = Eigen::AngleAxisd(truth_deg * EIGEN_PI / 180.0, hinge.axis).toRotationMatrix();
+    turn.translation() = hinge.point - turn.linear() * hinge.point;
+    req.state->W_T_O = turn * *req.state->W_T_O;
+    const synth::SynthFrame f = synth::render_object_frame(world, req);
+    crop = crop_to_area(f.frame.points, f.frame.W_T_S, door.area);  // the believed sensor pose
+  }
+};
+
+void run_door(benchmark::State& state, bool against_wall) {
+  static const DoorCase c;
+  PoseOptions o;
+  o.min_fitness = 0.25;
+  o.hinge = HingeConstraint{c.hinge};
+  o.hinge->angle_from_wall = against_wall;
+  const PoseEstimator estimator(c.reference, o);
+  PoseResult r;
+  for (auto _ : state) {
+    r = estimator.estimate(c.crop);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["angle_err_deg"] = r.ok() ? std::abs(*r.pose->angle_deg - c.truth_deg) : -1.0;
+  state.counters["crop_points"] = static_cast<double>(c.crop.size());
+}
+
+void BM_Ours_DoorOpening_AgainstHinge(benchmark::State& state) { run_door(state, false); }
+BENCHMARK(BM_Ours_DoorOpening_AgainstHinge)->Unit(benchmark::kMillisecond);
+void BM_Ours_DoorOpening_AgainstWall(benchmark::State& state) { run_door(state, true); }
+BENCHMARK(BM_Ours_DoorOpening_AgainstWall)->Unit(benchmark::kMillisecond);
 
 // pcl::GeneralizedIterativeClosestPoint is left out: on this input Debian's PCL 1.13 stops in an
 // assertion of KdTreeFLANN::nearestKSearch ("Invalid (NaN, Inf) point coordinates"), see docs/pose.md.

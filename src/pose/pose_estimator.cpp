@@ -85,7 +85,6 @@ struct PoseEstimator::Impl {
   double diameter = 0.0;                               // [m] of the reference's bounding box
   pose_detail::HingeModel hinge;
   std::optional<pose_detail::LeafGeometry> leaf;  // hinged: the closed leaf, for the angle against the wall
-  double wall_offset_deg = 0.0;  // the angle against the wall a reference that shows its wall has when closed
 
   static PreparedReference prepare(const PoseReference& ref, const PoseOptions& options) {
     std::vector<Eigen::Vector3d> points, normals;
@@ -124,12 +123,8 @@ struct PoseEstimator::Impl {
         std::vector<Eigen::Vector3d> closed;
         closed.reserve(prepared.points.size());
         for (const auto& p : prepared.points) closed.push_back(reference.W_T_O * p);
+        // The reference must be the leaf alone (a model): a recorded crop's wall would count as leaf.
         leaf = pose_detail::leaf_geometry(closed, options.hinge->hinge);
-        // A recorded reference holds the wall too: the leaf is then part of `closed` and its own
-        // angle against that wall (a leaf hung a little askew) is what "closed" measures.
-        std::string ignored;
-        if (leaf)
-          if (const auto a = pose_detail::hinge_wall_angle(closed, *leaf, ignored)) wall_offset_deg = a->angle_deg;
       }
     }
   }
@@ -205,10 +200,9 @@ struct PoseEstimator::Impl {
     std::optional<pose_detail::WallAngle> wall;
     if (leaf) {
       wall = pose_detail::hinge_wall_angle(pts, *leaf, result.wall_reason);
-      if (wall && !(wall->angle_deg - wall_offset_deg >= options.hinge->min_deg - 10.0 &&
-                    wall->angle_deg - wall_offset_deg <= options.hinge->max_deg + 10.0)) {
-        result.wall_reason = fmt::format("the angle against the wall, {:.1f} deg, is outside the hinge's range",
-                                         wall->angle_deg - wall_offset_deg);
+      if (wall && !(wall->angle_deg >= options.hinge->min_deg - 10.0 && wall->angle_deg <= options.hinge->max_deg + 10.0)) {
+        result.wall_reason =
+            fmt::format("the angle against the wall, {:.1f} deg, is outside the hinge's range", wall->angle_deg);
         wall.reset();
       }
     }
@@ -216,7 +210,7 @@ struct PoseEstimator::Impl {
     // failed: a believed sensor pose off by a few centimetres puts the leaf away from the hinge).
     auto from_wall = [&](PoseResult& r) {
       PoseEstimate pose;
-      const double theta = wall->angle_deg - wall_offset_deg;
+      const double theta = wall->angle_deg;
       pose.W_T_O = hinge.W_T_O(theta * kDeg);
       pose.fitness = wall->leaf_fitness;
       pose.angle_deg = theta;
