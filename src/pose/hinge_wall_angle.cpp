@@ -20,6 +20,9 @@ constexpr double kReachMargin = 0.05;      // [m] beyond the leaf's reach: wall
 constexpr double kWallBand = 0.30;         // [m] wall points lie within this of the closed leaf's line
 constexpr double kHingeToLeafLine = 0.15;  // [m] the leaf's line passes this near the hinge
 constexpr int kRansacTries = 256;
+// Of the points in the leaf's region, the share its plane must hold: a seen leaf holds 50-100 %
+// (pose_eval); a person or a box in front of it leaves a line through something else.
+constexpr double kMinLeafShare = 0.35;
 
 // A point in the hinge's terms: along the closed leaf, towards its swing side, and along the axis.
 struct Projected {
@@ -124,8 +127,8 @@ std::optional<LeafGeometry> leaf_geometry(const std::vector<Eigen::Vector3d>& cl
   return g;
 }
 
-std::optional<WallAngle> hinge_wall_angle(const std::vector<Eigen::Vector3d>& world_points, const LeafGeometry& leaf,
-                                          std::string& why) {
+WallMeasurement hinge_wall_angle(const std::vector<Eigen::Vector3d>& world_points, const LeafGeometry& leaf) {
+  WallMeasurement m;
   // Positive turns about the axis move the leaf towards `swing`.
   const Eigen::Vector3d swing = leaf.axis.cross(leaf.along).normalized();
   std::vector<Eigen::Vector2d> wall, region;
@@ -148,14 +151,15 @@ std::optional<WallAngle> hinge_wall_angle(const std::vector<Eigen::Vector3d>& wo
   const double max_off = std::sin(kWallOffAxisDeg * kDeg);
   const auto wall_line = robust_line(wall, [&](const Line& l) { return std::abs(l.dir.y()) <= max_off; });
   if (!wall_line) {
-    why = fmt::format("the wall beside the leaf is not seen ({} points beyond its reach, need {} on one plane)",
+    m.why = fmt::format("the wall beside the leaf is not seen ({} points beyond its reach, need {} on one plane)",
                       wall.size(), kMinPlanePoints);
-    return std::nullopt;
+    return m;
   }
   const auto leaf_line = robust_line(region, [&](const Line& l) { return l.distance(Eigen::Vector2d::Zero()) <= kHingeToLeafLine; });
   if (!leaf_line) {
-    why = fmt::format("the leaf is not seen as a plane through its hinge ({} points in its region)", region.size());
-    return std::nullopt;
+    m.why = fmt::format("the leaf is not seen as a plane through its hinge ({} points in its region)", region.size());
+    m.leaf_hidden = region.size() >= kMinPlanePoints;
+    return m;
   }
   Eigen::Vector2d w = wall_line->dir;
   if (w.x() < 0.0) w = -w;
@@ -170,7 +174,14 @@ std::optional<WallAngle> hinge_wall_angle(const std::vector<Eigen::Vector3d>& wo
   a.wall_points = inliers_of(*wall_line, wall).size();
   a.leaf_points = on_leaf.size();
   a.leaf_fitness = static_cast<double>(on_leaf.size()) / static_cast<double>(region.size());
-  return a;
+  if (a.leaf_fitness < kMinLeafShare) {
+    m.why = fmt::format("the leaf's region is mostly something else: {:.0f} % of its points on the leaf's plane, need {:.0f} %",
+                        100.0 * a.leaf_fitness, 100.0 * kMinLeafShare);
+    m.leaf_hidden = true;
+    return m;
+  }
+  m.angle = a;
+  return m;
 }
 
 }  // namespace cbostm::pose_detail

@@ -34,10 +34,18 @@ struct WallAngle {
   double leaf_fitness = 0.0;     // share of the leaf region's points on the leaf's plane
 };
 
-// The opening angle of the leaf in `world_points` (a crop of the area, world frame, thinned), or
-// nullopt with `why` set when the wall or the leaf is not seen well enough (fewer than 60 points on
-// either plane, or a wall more than 20 deg off the closed leaf). Deterministic.
-[[nodiscard]] std::optional<WallAngle> hinge_wall_angle(const std::vector<Eigen::Vector3d>& world_points,
-                                                        const LeafGeometry& leaf, std::string& why);
+struct WallMeasurement {
+  std::optional<WallAngle> angle;  // nullopt: see `why`
+  // The wall is seen but its leaf's region is mostly something else (a person, a box in front of
+  // it): then no fit of the leaf there is to be trusted either.
+  bool leaf_hidden = false;
+  std::string why;
+};
+
+// The opening angle of the leaf in `world_points` (a crop of the area, world frame, thinned); no
+// angle when the wall or the leaf is not seen well enough (fewer than 60 points on either plane, a
+// wall more than 20 deg off the closed leaf, or under 35 % of the leaf region's points on the leaf's
+// plane). Deterministic.
+[[nodiscard]] WallMeasurement hinge_wall_angle(const std::vector<Eigen::Vector3d>& world_points, const LeafGeometry& leaf);
 
 }  // namespace cbostm::pose_detail

@@ -199,7 +199,14 @@ struct PoseEstimator::Impl {
     std::vector<Eigen::Vector3d> pts = pose_detail::voxel_thin(world_points, options.voxel);
     std::optional<pose_detail::WallAngle> wall;
     if (leaf) {
-      wall = pose_detail::hinge_wall_angle(pts, *leaf, result.wall_reason);
+      pose_detail::WallMeasurement m = pose_detail::hinge_wall_angle(pts, *leaf);
+      if (m.leaf_hidden) {
+        result.reason = "leaf not seen: " + m.why;
+        result.wall_reason = std::move(m.why);
+        return result;
+      }
+      wall = m.angle;
+      result.wall_reason = std::move(m.why);
       if (wall && !(wall->angle_deg >= options.hinge->min_deg - 10.0 && wall->angle_deg <= options.hinge->max_deg + 10.0)) {
         result.wall_reason =
             fmt::format("the angle against the wall, {:.1f} deg, is outside the hinge's range", wall->angle_deg);
