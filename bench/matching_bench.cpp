@@ -1,7 +1,9 @@
 // Matching one signature against 10, 100 and 1,000 templates of a 7x5x10 grid (classify_signature:
 // XOR/AND/OR + popcount per template), for both scorings. The templates are one real-looking
-// signature with random bits flipped, spread over four labels.
+// signature with random bits flipped, spread over four labels. And `score: auto`'s choice
+// (choose_scoring: leave-one-out under three scores), which runs once per load of the templates.
 #include <cbostm/classifier.hpp>
+#include <cbostm/scoring_choice.hpp>
 #include <cbostm/site.hpp>
 
 #include <benchmark/benchmark.h>
@@ -71,6 +73,19 @@ void BM_match_score(benchmark::State& state, cbostm::Scoring scoring) {
 
 BENCHMARK_CAPTURE(BM_match, agreement, cbostm::Scoring::agreement)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_match, jaccard, cbostm::Scoring::jaccard)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+// Once per template load (and per reload in a patrol): O(n^2) matches under three scores, plus n
+// weight learnings for the discriminative one.
+void BM_choose_scoring(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const Templates t = make_templates(n, cbostm::Scoring::automatic);
+  for (auto _ : state) {
+    auto c = cbostm::choose_scoring(t.object, t.pointers);
+    benchmark::DoNotOptimize(c.right);
+  }
+  state.counters["templates"] = static_cast<double>(n);
+}
+BENCHMARK(BM_choose_scoring)->Arg(20)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+
 BENCHMARK_CAPTURE(BM_match_score, agreement, cbostm::Scoring::agreement);
 BENCHMARK_CAPTURE(BM_match_score, jaccard, cbostm::Scoring::jaccard);
 

@@ -3,6 +3,8 @@
 #include <cbostm/error.hpp>
 #include <cbostm/occupancy.hpp>
 
+#include "voxel_weights.hpp"
+
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -43,29 +45,37 @@ struct ViewCone {
 
 }  // namespace
 
-VoxelWeights learn_voxel_weights(const ObjectSpec& object, const std::vector<const Template*>& templates) {
+namespace detail {
+
+LabelOccupancy count_label_occupancy(const ObjectSpec& object, const std::vector<const Template*>& templates) {
   const std::size_t n = object.grid.cells();
-  std::vector<std::vector<double>> rate(object.labels.size(), std::vector<double>(n, 0.0));
-  std::vector<std::size_t> count(object.labels.size(), 0);
+  LabelOccupancy c;
+  c.occupied.assign(object.labels.size(), std::vector<double>(n, 0.0));
+  c.templates.assign(object.labels.size(), 0);
   for (const Template* t : templates) {
     const auto it = std::find(object.labels.begin(), object.labels.end(), t->label);
     if (it == object.labels.end() || t->bits.size() != n) continue;
     const auto l = static_cast<std::size_t>(it - object.labels.begin());
-    ++count[l];
-    for (std::size_t i = 0; i < n; ++i) rate[l][i] += t->bits.test(i) ? 1.0 : 0.0;
+    ++c.templates[l];
+    for (std::size_t i = 0; i < n; ++i) c.occupied[l][i] += t->bits.test(i) ? 1.0 : 0.0;
   }
+  return c;
+}
+
+VoxelWeights weights_from_occupancy(const LabelOccupancy& c) {
+  const std::size_t n = c.occupied.empty() ? 0 : c.occupied.front().size();
   // A floor keeps every voxel in play, so a frame unlike every template (an obstruction) still
   // scores low wherever it differs.
   constexpr double kFloor = 0.02;
   VoxelWeights w(n, static_cast<float>(kFloor));
   std::size_t labels = 0;
-  for (std::size_t l = 0; l < count.size(); ++l) labels += count[l] > 0;
+  for (std::size_t count : c.templates) labels += count > 0;
   if (labels < 2) return w;
   for (std::size_t i = 0; i < n; ++i) {
     double mean = 0.0, sq = 0.0;
-    for (std::size_t l = 0; l < count.size(); ++l) {
-      if (!count[l]) continue;
-      const double r = rate[l][i] / static_cast<double>(count[l]);
+    for (std::size_t l = 0; l < c.templates.size(); ++l) {
+      if (!c.templates[l]) continue;
+      const double r = c.occupied[l][i] / static_cast<double>(c.templates[l]);
       mean += r;
       sq += r * r;
     }
@@ -73,6 +83,12 @@ VoxelWeights learn_voxel_weights(const ObjectSpec& object, const std::vector<con
     w[i] = static_cast<float>(kFloor + std::max(0.0, sq / static_cast<double>(labels) - mean * mean));
   }
   return w;
+}
+
+}  // namespace detail
+
+VoxelWeights learn_voxel_weights(const ObjectSpec& object, const std::vector<const Template*>& templates) {
+  return detail::weights_from_occupancy(detail::count_label_occupancy(object, templates));
 }
 
 double match_score(const Signature& s, const Signature& t, Scoring scoring, const VoxelWeights* weights) {

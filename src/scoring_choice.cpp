@@ -2,6 +2,8 @@
 
 #include <cbostm/classifier.hpp>
 
+#include "voxel_weights.hpp"
+
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -15,19 +17,26 @@ constexpr std::array<Scoring, 3> kCandidates{Scoring::agreement, Scoring::jaccar
 // Of `usable`, how many are labelled right by their best-scoring other template under `scoring`.
 std::size_t leave_one_out_right(const ObjectSpec& object, const std::vector<const Template*>& usable,
                                 Scoring scoring) {
+  // The discriminative weights are learnt without the held-out template, as they would be without
+  // its frame: its bits come out of its label's counts.
+  const detail::LabelOccupancy all =
+      scoring == Scoring::discriminative ? detail::count_label_occupancy(object, usable) : detail::LabelOccupancy{};
   std::size_t right = 0;
-  std::vector<const Template*> rest;
-  rest.reserve(usable.size());
   for (const Template* held_out : usable) {
-    rest.clear();
-    for (const Template* t : usable)
-      if (t != held_out) rest.push_back(t);
-    // The weights are learnt without the held-out template, as they would be without its frame.
-    const VoxelWeights weights =
-        scoring == Scoring::discriminative ? learn_voxel_weights(object, rest) : VoxelWeights{};
+    VoxelWeights weights;
+    if (scoring == Scoring::discriminative) {
+      detail::LabelOccupancy without = all;
+      const auto l = static_cast<std::size_t>(
+          std::find(object.labels.begin(), object.labels.end(), held_out->label) - object.labels.begin());
+      --without.templates[l];
+      for (std::size_t i = 0; i < held_out->bits.size(); ++i)
+        if (held_out->bits.test(i)) without.occupied[l][i] -= 1.0;
+      weights = detail::weights_from_occupancy(without);
+    }
     const Template* best = nullptr;
     double best_score = -1.0;
-    for (const Template* t : rest) {
+    for (const Template* t : usable) {
+      if (t == held_out) continue;
       const double s = match_score(held_out->bits, t->bits, scoring, weights.empty() ? nullptr : &weights);
       if (s > best_score) {
         best_score = s;

@@ -152,10 +152,11 @@ WallMeasurement hinge_wall_angle(const std::vector<Eigen::Vector3d>& world_point
   const auto wall_line = robust_line(wall, [&](const Line& l) { return std::abs(l.dir.y()) <= max_off; });
   if (!wall_line) {
     m.why = fmt::format("the wall beside the leaf is not seen ({} points beyond its reach, need {} on one plane)",
-                      wall.size(), kMinPlanePoints);
+                        wall.size(), kMinPlanePoints);
     return m;
   }
-  const auto leaf_line = robust_line(region, [&](const Line& l) { return l.distance(Eigen::Vector2d::Zero()) <= kHingeToLeafLine; });
+  const auto leaf_line =
+      robust_line(region, [&](const Line& l) { return l.distance(Eigen::Vector2d::Zero()) <= kHingeToLeafLine; });
   if (!leaf_line) {
     m.why = fmt::format("the leaf is not seen as a plane through its hinge ({} points in its region)", region.size());
     m.leaf_hidden = region.size() >= kMinPlanePoints;
