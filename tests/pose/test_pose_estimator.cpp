@@ -315,6 +315,47 @@ TEST(HingeAngle, WithoutTheWallInViewTheFitAgainstTheHingeIsKeptAndSaysWhy) {
   EXPECT_NEAR(*r.pose->angle_deg, 31.0, 2.0);
 }
 
+// Points made in code: the leaf reference hung at the origin (hinge along z, closed leaf along +x,
+// opening towards +y), a wall beside and above it, and in the leaf's region either the leaf turned
+// 30 deg or, with the leaf hidden, a scatter of clutter that holds no plane.
+TEST(HingeAngle, LeafRegionOfClutterGivesNoPoseAndTheLeafGivesItsAngle) {
+  PoseReference ref = test::door_leaf_reference(true);
+  ref.W_T_O = Eigen::Isometry3d::Identity();
+  PoseOptions options;
+  options.hinge = HingeConstraint{Hinge{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), {}}};
+  options.min_fitness = 0.25;
+  const PoseEstimator estimator(ref, options);
+  float reach = 0.0F, top = 0.0F;
+  for (const auto& p : ref.points) {
+    reach = std::max(reach, p.head<2>().norm());
+    top = std::max(top, p.z());
+  }
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<float> u(0.0F, 1.0F);
+  std::vector<Eigen::Vector3f> wall;
+  for (int i = 0; i < 6000; ++i) {  // beside the leaf on both sides, and above it
+    const float z = 0.1F + 2.2F * u(rng);
+    const float x = i % 3 == 0 ? -0.25F + 0.18F * u(rng) : (i % 3 == 1 ? reach + 0.08F + 0.15F * u(rng) : reach * u(rng));
+    wall.emplace_back(x, 0.004F * (u(rng) - 0.5F), i % 3 == 2 ? top + 0.06F + 0.1F * u(rng) : z);
+  }
+  std::vector<Eigen::Vector3f> clutter = wall;
+  for (int i = 0; i < 8000; ++i)  // boxes and bags: filling the leaf's region, on no plane
+    clutter.emplace_back(0.15F + 0.6F * u(rng), 0.05F + 0.6F * u(rng), 0.3F + 1.5F * u(rng));
+  const PoseResult hidden = estimator.estimate(clutter);
+  EXPECT_FALSE(hidden.ok());
+  EXPECT_NE(hidden.reason.find("leaf not seen"), std::string::npos) << hidden.reason;
+
+  std::vector<Eigen::Vector3f> open = wall;
+  const Eigen::Matrix3f turn = Eigen::AngleAxisf(30.0F * std::numbers::pi_v<float> / 180.0F, Eigen::Vector3f::UnitZ())
+                                   .toRotationMatrix();
+  for (std::size_t i = 0; i < ref.points.size(); i += 3)
+    if (ref.normals[i].y() < -0.5F) open.push_back(turn * ref.points[i]);  // the face towards -y, as seen
+  const PoseResult r = estimator.estimate(open);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_TRUE(r.angle_from_wall) << r.wall_reason;
+  EXPECT_NEAR(*r.pose->angle_deg, 30.0, 1.0);
+}
+
 TEST(PoseReference, RecordedReferenceFindsItsOwnRecordingAndATurnOfIt) {
   // A reference recorded from a frame (world points, no normals), then the box turned by 10 deg.
   const Eigen::Isometry3d W_T_O = pose_from_xyz_rpy_deg({0.0, 0.0, 0.125}, {0, 0, 20});
