@@ -101,7 +101,7 @@ std::string ObjectPoser::attach(Classification& c, const ObjectSpec& object,
   if (!r.ok()) return r.reason;
   c.pose = r.pose;
   // A measured opening tells 6 deg ajar from 12 deg where cells of 20 cm cannot (docs/pose.md).
-  if (object.hinge && c.pose->angle_deg && !c.rejected)
+  if (object.label_from_opening() && c.pose->angle_deg && !c.rejected)
     if (const auto label = object.hinge->label_at(*c.pose->angle_deg)) {
       c.label_from_angle = true;
       c.label = *label;

@@ -96,6 +96,8 @@ struct ObjectSpec {
   int line = 0;  // where the object starts in the site file, for messages
 
   [[nodiscard]] bool has_label(const std::string& label) const;
+  // A hinge with `angles`: a measured opening decides the label (ObjectPoser::attach).
+  [[nodiscard]] bool label_from_opening() const { return hinge && !hinge->angles.empty(); }
   [[nodiscard]] std::string state_of(const std::string& label) const;
 };
 

@@ -143,7 +143,7 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
     auto t0 = Clock::now();
     auto c = p.matcher->classify(frame, frame.W_T_S);
     // As `cboscan classify` does: a hinged object with label angles takes its label from its opening.
-    if (obj.hinge && !obj.hinge->angles.empty()) (void)poser.attach(c, obj, p.matcher->templates(), frame, frame.W_T_S);
+    if (obj.label_from_opening()) (void)poser.attach(c, obj, p.matcher->templates(), frame, frame.W_T_S);
     cbo.frame_seconds.push_back(seconds_since(t0));
     cbo.predictions.push_back({file, obj.id, obj.model, item.label, c.label, c.score});
 

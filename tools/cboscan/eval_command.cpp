@@ -159,7 +159,7 @@ void run(const EvalOptions& o) {
     cbostm::PoseTruth truth;
     if (posed.contains(obj.id)) {
       truth = cbostm::read_pose_truth(cbostm::truth_sidecar_of(test[i].file));
-      if (!truth.empty() || (obj.hinge && !obj.hinge->angles.empty())) {
+      if (!truth.empty() || obj.label_from_opening()) {
         auto poser = posers.take();
         const Eigen::Isometry3d W_T_S = o.sensor_truth && truth.W_T_S ? *truth.W_T_S : frame.W_T_S;
         pose_reason = poser->attach(c, obj, by_object.at(obj.id), frame, W_T_S);
