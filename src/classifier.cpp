@@ -112,27 +112,61 @@ double match_score(const Signature& s, const Signature& t, Scoring scoring, cons
   return static_cast<double>(agreeing_bits(s, t)) / static_cast<double>(s.size());
 }
 
-std::optional<double> auto_reject_threshold(const ObjectSpec& object, const std::vector<const Template*>& templates,
-                                            const VoxelWeights* weights) {
-  // Leave-one-out: how well does each template match its own label without itself? Those scores
-  // are what a genuine frame of a known state can be expected to reach.
-  std::vector<double> loo;
+namespace {
+
+// Leave-one-out: how well does each template match its own label without itself? Those scores are
+// what a genuine frame of a known state can be expected to reach.
+struct LeaveOneOut {
+  std::vector<double> scores;
+  std::vector<const Template*> of;  // the template of each score
+  double median = 0.0;
+  double sigma = 0.0;  // robust spread (MAD scaled to sigma), floored at one voxel
+};
+
+LeaveOneOut same_label_leave_one_out(const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                     const VoxelWeights* weights) {
+  LeaveOneOut r;
   for (const Template* t : templates) {
     double best = -1.0;
     for (const Template* u : templates)
       if (u != t && u->label == t->label) best = std::max(best, match_score(t->bits, u->bits, object.scoring, weights));
-    if (best >= 0.0) loo.push_back(best);
+    if (best < 0.0) continue;
+    r.scores.push_back(best);
+    r.of.push_back(t);
   }
-  if (loo.empty()) return std::nullopt;
-  // Robust spread (MAD scaled to sigma), floored at one voxel so identical templates still leave
-  // room for a frame one cell off.
-  const double med = median_of(loo);
+  if (r.scores.empty()) return r;
+  // The floor of one voxel lets identical templates still leave room for a frame one cell off.
+  r.median = median_of(r.scores);
   std::vector<double> dev;
-  for (double v : loo) dev.push_back(std::abs(v - med));
+  for (double v : r.scores) dev.push_back(std::abs(v - r.median));
+  r.sigma = std::max(1.4826 * median_of(dev), 1.0 / static_cast<double>(object.grid.cells()));
+  return r;
+}
+
+}  // namespace
+
+std::optional<double> auto_reject_threshold(const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                            const VoxelWeights* weights) {
+  const LeaveOneOut loo = same_label_leave_one_out(object, templates, weights);
+  if (loo.scores.empty()) return std::nullopt;
   const double one_cell = 1.0 / static_cast<double>(object.grid.cells());
-  const double sigma = std::max(1.4826 * median_of(dev), one_cell);
-  const double lowest = *std::min_element(loo.begin(), loo.end());
-  return std::clamp(std::min(lowest - one_cell, med - 4.0 * sigma), 0.0, 1.0);
+  const double lowest = *std::min_element(loo.scores.begin(), loo.scores.end());
+  return std::clamp(std::min(lowest - one_cell, loo.median - 4.0 * loo.sigma), 0.0, 1.0);
+}
+
+std::optional<std::string> auto_threshold_outlier(const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                                  const VoxelWeights* weights) {
+  const LeaveOneOut loo = same_label_leave_one_out(object, templates, weights);
+  if (loo.scores.empty()) return std::nullopt;
+  const auto lowest = static_cast<std::size_t>(std::min_element(loo.scores.begin(), loo.scores.end()) - loo.scores.begin());
+  if (loo.scores[lowest] >= loo.median - 10.0 * loo.sigma) return std::nullopt;
+  const Template& t = *loo.of[lowest];
+  const std::string name = t.file.empty() ? (t.source.empty() ? t.label : t.source) : t.file.string();
+  const double threshold = auto_reject_threshold(object, templates, weights).value_or(0.0);
+  return fmt::format("{}: this '{}' template matches the other '{}' templates at {:.3f} at best (the median template: "
+                     "{:.3f}), and so sets the auto reject threshold of {} to {:.3f}: if something was in the way or "
+                     "the robot was badly localised, re-record it",
+                     name, t.label, t.label, loo.scores[lowest], loo.median, object.id, threshold);
 }
 
 namespace {
@@ -266,6 +300,7 @@ ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Templat
     const auto t = auto_reject_threshold(object_, templates_, w);
     auto_unavailable_ = !t.has_value();
     threshold_ = t.value_or(0.0);
+    threshold_outlier_ = auto_threshold_outlier(object_, templates_, w);
   }
 }
 

@@ -61,6 +61,12 @@ using VoxelWeights = std::vector<float>;
 [[nodiscard]] std::optional<double> auto_reject_threshold(const ObjectSpec& object,
                                                           const std::vector<const Template*>& templates,
                                                           const VoxelWeights* weights = nullptr);
+// A warning when the template with the lowest of those scores lies more than 10 sigma below their
+// median: alone it sets the `auto` threshold (one template recorded with someone in the way, or
+// from a badly localised robot, can switch rejection off), so it names it. nullopt otherwise.
+[[nodiscard]] std::optional<std::string> auto_threshold_outlier(const ObjectSpec& object,
+                                                                const std::vector<const Template*>& templates,
+                                                                const VoxelWeights* weights = nullptr);
 
 // Classifies one object from its signature. `templates` must all belong to `object`.
 [[nodiscard]] Classification classify_signature(const Signature& signature, std::size_t points,
@@ -115,6 +121,8 @@ class ObjectMatcher {
   [[nodiscard]] double threshold() const { return threshold_; }
   // True when reject_below is auto but no label has two templates, so nothing is rejected.
   [[nodiscard]] bool auto_threshold_unavailable() const { return auto_unavailable_; }
+  // See auto_threshold_outlier (reject_below: auto only).
+  [[nodiscard]] const std::optional<std::string>& threshold_outlier() const { return threshold_outlier_; }
 
  private:
   ObjectSpec object_;
@@ -123,6 +131,7 @@ class ObjectMatcher {
   VoxelWeights weights_;
   double threshold_ = 0.0;
   bool auto_unavailable_ = false;
+  std::optional<std::string> threshold_outlier_;
 };
 
 // The whole per-frame job for a site: each object whose area the frame covers (or just `only`).

@@ -95,6 +95,25 @@ TEST_F(Classifier, AutoThresholdRejectsAnObstructionButNotTheKnownStates) {
   EXPECT_LE(known_rejected, 1);
 }
 
+TEST_F(Classifier, ATemplateRecordedWithABoxInTheWayIsNamedAsSettingTheThreshold) {
+  EXPECT_FALSE(cbostm::auto_threshold_outlier(site_.objects[0], pointers_).has_value());
+  // One more `present` template, recorded while a box stood in front of the extinguisher.
+  auto with_box = pointers_;
+  const auto f = frame_of("obstructed", 77);
+  cbostm::Template bad = cbostm::record_template(f, f.W_T_S, site_.objects[0], "present", "r1", "2026-12-12T00:00:00Z");
+  bad.file = "templates/ext_1/present__boxed.yaml";
+  with_box.push_back(&bad);
+  const auto warning = cbostm::auto_threshold_outlier(site_.objects[0], with_box);
+  ASSERT_TRUE(warning.has_value());
+  EXPECT_NE(warning->find("present__boxed.yaml"), std::string::npos) << *warning;
+  EXPECT_NE(warning->find("re-record it"), std::string::npos) << *warning;
+  // ... because it drags the threshold down, towards what an obstruction scores.
+  EXPECT_LT(*cbostm::auto_reject_threshold(site_.objects[0], with_box),
+            *cbostm::auto_reject_threshold(site_.objects[0], pointers_) - 0.02);
+  const cbostm::ObjectMatcher m(site_.objects[0], with_box);
+  EXPECT_EQ(m.threshold_outlier(), warning);
+}
+
 TEST_F(Classifier, ScoresAreTheSeedsAgreementFraction) {
   const auto f = frame_of("present", 5);
   const auto c = classify(f, 0.0);

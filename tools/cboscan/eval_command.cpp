@@ -134,6 +134,7 @@ void run(const EvalOptions& o) {
   for (const auto& obj : site.objects) {
     const auto& m = matchers.emplace(obj.id, cbostm::ObjectMatcher(obj, by_object[obj.id])).first->second;
     if (m.scoring_choice() && !o.json) fmt::print("{}: score auto: {}\n", obj.id, m.scoring_choice()->summary());
+    if (m.threshold_outlier()) fmt::print(stderr, "cboscan: warning: {}\n", *m.threshold_outlier());
     if (m.auto_threshold_unavailable())
       fmt::print(stderr, "cboscan: warning: {}: reject_below auto needs two templates of one label; no rejection\n", obj.id);
   }

@@ -119,12 +119,16 @@ class Loop {
       if (reported_.insert(p).second) fmt::print(stderr, "cboscan: patrol: template refused: {}\n", p);
   }
 
-  // What `score: auto` chose for each object, at start and after each reload.
+  // What `score: auto` chose for each object, and templates that alone set an `auto` reject
+  // threshold, at start and after each reload.
   void report_scoring() {
     if (o_.quiet) return;
     for (const auto& obj : site_.objects)
-      if (const auto* m = runner_.classifier().matcher(obj.id); m && m->scoring_choice())
-        fmt::print(stderr, "cboscan: patrol: {}: score auto: {}\n", obj.id, m->scoring_choice()->summary());
+      if (const auto* m = runner_.classifier().matcher(obj.id)) {
+        if (m->scoring_choice())
+          fmt::print(stderr, "cboscan: patrol: {}: score auto: {}\n", obj.id, m->scoring_choice()->summary());
+        if (m->threshold_outlier()) fmt::print(stderr, "cboscan: patrol: warning: {}\n", *m->threshold_outlier());
+      }
   }
 
   const PatrolOptions& o_;
