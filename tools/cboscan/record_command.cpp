@@ -2,6 +2,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 
+#include <cbostm/classifier.hpp>
 #include <cbostm/error.hpp>
 #include <cbostm/io.hpp>
 #include <cbostm/object_pose.hpp>
@@ -78,6 +79,13 @@ void run(const RecordOptions& o) {
     cbostm::write_template_file(file, t);
     fmt::print("recorded {} {} from {}: {} of {} cells occupied, {} points -> {}\n", t.object_id, t.label, t.source,
                t.bits.count(), t.bits.size(), t.points, file.string());
+  }
+  // While the robot is still there: say so when one template alone now sets the `auto` threshold.
+  if (object.reject_below.kind == cbostm::RejectRule::Kind::automatic) {
+    cbostm::TemplateStore now_stored(store.dir(), cbostm::TemplateStore::OnBadFile::skip);
+    now_stored.refresh(site);
+    const cbostm::ObjectMatcher matcher(object, now_stored.for_object(object.id));
+    if (matcher.threshold_outlier()) fmt::print(stderr, "cboscan: warning: {}\n", *matcher.threshold_outlier());
   }
 }
 
