@@ -143,30 +143,37 @@ LeaveOneOut same_label_leave_one_out(const ObjectSpec& object, const std::vector
   return r;
 }
 
-}  // namespace
-
-std::optional<double> auto_reject_threshold(const ObjectSpec& object, const std::vector<const Template*>& templates,
-                                            const VoxelWeights* weights) {
-  const LeaveOneOut loo = same_label_leave_one_out(object, templates, weights);
+// The threshold below the leave-one-out scores (docs/method.md#rejection); nullopt without any.
+std::optional<double> threshold_below(const LeaveOneOut& loo, const ObjectSpec& object) {
   if (loo.scores.empty()) return std::nullopt;
   const double one_cell = 1.0 / static_cast<double>(object.grid.cells());
   const double lowest = *std::min_element(loo.scores.begin(), loo.scores.end());
   return std::clamp(std::min(lowest - one_cell, loo.median - 4.0 * loo.sigma), 0.0, 1.0);
 }
 
-std::optional<std::string> auto_threshold_outlier(const ObjectSpec& object, const std::vector<const Template*>& templates,
-                                                  const VoxelWeights* weights) {
-  const LeaveOneOut loo = same_label_leave_one_out(object, templates, weights);
+// The warning of auto_threshold_outlier, from scores already computed.
+std::optional<std::string> outlier_warning(const LeaveOneOut& loo, const ObjectSpec& object) {
   if (loo.scores.empty()) return std::nullopt;
   const auto lowest = static_cast<std::size_t>(std::min_element(loo.scores.begin(), loo.scores.end()) - loo.scores.begin());
   if (loo.scores[lowest] >= loo.median - 10.0 * loo.sigma) return std::nullopt;
   const Template& t = *loo.of[lowest];
   const std::string name = t.file.empty() ? (t.source.empty() ? t.label : t.source) : t.file.string();
-  const double threshold = auto_reject_threshold(object, templates, weights).value_or(0.0);
   return fmt::format("{}: this '{}' template matches the other '{}' templates at {:.3f} at best (the median template: "
                      "{:.3f}), and so sets the auto reject threshold of {} to {:.3f}: if something was in the way or "
                      "the robot was badly localised, re-record it",
-                     name, t.label, t.label, loo.scores[lowest], loo.median, object.id, threshold);
+                     name, t.label, t.label, loo.scores[lowest], loo.median, object.id, *threshold_below(loo, object));
+}
+
+}  // namespace
+
+std::optional<double> auto_reject_threshold(const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                            const VoxelWeights* weights) {
+  return threshold_below(same_label_leave_one_out(object, templates, weights), object);
+}
+
+std::optional<std::string> auto_threshold_outlier(const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                                  const VoxelWeights* weights) {
+  return outlier_warning(same_label_leave_one_out(object, templates, weights), object);
 }
 
 namespace {
@@ -297,10 +304,12 @@ ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Templat
   const VoxelWeights* w = weights_.empty() ? nullptr : &weights_;
   if (object_.reject_below.kind == RejectRule::Kind::fixed) threshold_ = object_.reject_below.threshold;
   if (object_.reject_below.kind == RejectRule::Kind::automatic) {
-    const auto t = auto_reject_threshold(object_, templates_, w);
+    // One leave-one-out pass gives both the threshold and the warning about it.
+    const LeaveOneOut loo = same_label_leave_one_out(object_, templates_, w);
+    const auto t = threshold_below(loo, object_);
     auto_unavailable_ = !t.has_value();
     threshold_ = t.value_or(0.0);
-    threshold_outlier_ = auto_threshold_outlier(object_, templates_, w);
+    threshold_outlier_ = outlier_warning(loo, object_);
   }
 }
 

@@ -213,13 +213,15 @@ struct PoseEstimator::Impl {
         wall.reset();
       }
     }
-    // The pose of a hinged leaf from its angle against the wall alone (the fit against the hinge
-    // failed: a believed sensor pose off by a few centimetres puts the leaf away from the hinge).
-    auto from_wall = [&](PoseResult& r) {
+    // The closed leaf turned by its angle against the wall; also when the fit against the hinge
+    // failed (a believed sensor pose off by a few centimetres puts the leaf away from the hinge).
+    // `fitness`, `rmse`: of the fit against the hinge when it passed, else the leaf plane's share.
+    auto from_wall = [&](PoseResult& r, double fitness, double rmse) {
       PoseEstimate pose;
       const double theta = wall->angle_deg;
       pose.W_T_O = hinge.W_T_O(theta * kDeg);
-      pose.fitness = wall->leaf_fitness;
+      pose.fitness = fitness;
+      pose.rmse = rmse;
       pose.angle_deg = theta;
       r.pose = pose;
       r.reason.clear();
@@ -238,7 +240,7 @@ struct PoseEstimator::Impl {
     if (pts.size() < options.min_points) {
       result.reason = fmt::format("too few points: {} after thinning to {:.3f} m voxels, need {}", pts.size(),
                                   options.voxel, options.min_points);
-      return wall ? from_wall(result) : result;
+      return wall ? from_wall(result, wall->leaf_fitness, 0.0) : result;
     }
     Eigen::Vector3d c_obs = Eigen::Vector3d::Zero();
     for (const auto& p : pts) c_obs += p;
@@ -291,7 +293,7 @@ struct PoseEstimator::Impl {
     if (best.last.translation > kConvergedMetres || best.last.rotation > kConvergedRadians) {
       result.reason = fmt::format("did not converge: last step {:.1f} mm, {:.2f} deg after {} iterations",
                                   best.last.translation * 1e3, best.last.rotation / kDeg, options.iterations);
-      return wall ? from_wall(result) : result;
+      return wall ? from_wall(result, wall->leaf_fitness, 0.0) : result;
     }
     // The floor kept in the crop is no part of the object: the fitness counts the points above it.
     pose_detail::Fit fit = best.fit;
@@ -305,7 +307,7 @@ struct PoseEstimator::Impl {
     if (fit.fitness < options.min_fitness) {
       result.reason = fmt::format("fitness too low: {:.2f} of {} points within {:.3f} m of the reference, need {:.2f}",
                                   fit.fitness, pts.size(), options.inlier_distance, options.min_fitness);
-      return wall ? from_wall(result) : result;
+      return wall ? from_wall(result, wall->leaf_fitness, 0.0) : result;
     }
 
     // Symmetric reference: report the equivalent pose whose rotation is nearest the reference's.
@@ -325,12 +327,7 @@ struct PoseEstimator::Impl {
     else pose.symmetries = reference.symmetries;
     result.pose = pose;
     result.equivalent = std::move(equivalent);
-    if (wall) {
-      const double fitness = pose.fitness, rmse = pose.rmse;
-      from_wall(result);
-      result.pose->fitness = fitness;  // of the fit against the hinge, which did pass
-      result.pose->rmse = rmse;
-    }
+    if (wall) from_wall(result, pose.fitness, pose.rmse);
     return result;
   }
 };
