@@ -1,7 +1,8 @@
 // Matching one signature against 10, 100 and 1,000 templates of a 7x5x10 grid (classify_signature:
 // XOR/AND/OR + popcount per template), for both scorings. The templates are one real-looking
-// signature with random bits flipped, spread over four labels. And `score: auto`'s choice
-// (choose_scoring: leave-one-out under three scores), which runs once per load of the templates.
+// signature with random bits flipped, spread over four labels. And what runs once per load of the
+// templates: `score: auto`'s choice (choose_scoring: leave-one-out under three scores) and the
+// `auto` reject threshold.
 #include <cbostm/classifier.hpp>
 #include <cbostm/scoring_choice.hpp>
 #include <cbostm/site.hpp>
@@ -85,6 +86,31 @@ void BM_choose_scoring(benchmark::State& state) {
   state.counters["templates"] = static_cast<double>(n);
 }
 BENCHMARK(BM_choose_scoring)->Arg(20)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// The `auto` reject threshold, once per template load: same-label leave-one-out, O(n^2 / labels)
+// matches, times nine when the templates carry their shifted reads (range(1) = 1).
+void BM_auto_threshold(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  Templates t = make_templates(n, cbostm::Scoring::agreement);
+  t.object.reject_below.kind = cbostm::RejectRule::Kind::automatic;
+  if (state.range(1) != 0) {
+    std::mt19937_64 rng(7);
+    std::bernoulli_distribution flip(0.03);
+    for (auto& tpl : t.store)
+      for (std::size_t k = 1; k < cbostm::search_shifts().size(); ++k) {
+        cbostm::Signature s = tpl.bits;
+        for (std::size_t i = 0; i < s.size(); ++i)
+          if (flip(rng)) s.set(i, !s.test(i));
+        tpl.shifted.push_back(s);
+      }
+  }
+  for (auto _ : state) {
+    const cbostm::ObjectMatcher m(t.object, t.pointers);
+    benchmark::DoNotOptimize(m.thresholds().front());
+  }
+  state.counters["templates"] = static_cast<double>(n);
+}
+BENCHMARK(BM_auto_threshold)->ArgsProduct({{20, 100, 1000}, {0, 1}})->ArgNames({"n", "shifted"})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(BM_match_score, agreement, cbostm::Scoring::agreement);
 BENCHMARK_CAPTURE(BM_match_score, jaccard, cbostm::Scoring::jaccard);

@@ -335,11 +335,11 @@ void BM_pcl_classify(benchmark::State& state) {
   Fixture& f = fixture();
   const auto& o = f.object();
   const auto templates = f.store->for_object(o.id);
-  const double threshold = f.classifier->threshold(o.id);
+  const cbostm::LabelThresholds thresholds = f.classifier->thresholds(o.id);
   std::string label;
   for (auto _ : state) {
     const auto s = pcl_transform_crop_voxel(f.cloud, o, f.frame.W_T_S);
-    label = cbostm::classify_signature(s, s.count(), o, templates, threshold).label;
+    label = cbostm::classify_signature(s, s.count(), o, templates, thresholds).label;
     benchmark::DoNotOptimize(label);
   }
   if (label != "closed") return state.SkipWithError(("classified the closed door as " + label).c_str());

@@ -114,6 +114,53 @@ double match_score(const Signature& s, const Signature& t, Scoring scoring, cons
 
 namespace {
 
+// Agreement counts every cell, so one voxel is 1/N of it; Jaccard counts the occupied ones only, so
+// one voxel of a template with k occupied is about 1/k (a sparse window frame: 1/60, not 1/350).
+double one_voxel_of_score(const ObjectSpec& object, const std::vector<const Template*>& templates) {
+  const double all = 1.0 / static_cast<double>(std::max<std::size_t>(object.grid.cells(), 1));
+  if (object.scoring != Scoring::jaccard || templates.empty()) return all;
+  std::vector<double> occupied;
+  for (const Template* t : templates) occupied.push_back(static_cast<double>(t->bits.count()));
+  return std::max(all, 1.0 / std::max(median_of(occupied), 1.0));
+}
+
+// The shift search scores frames at their best placement; the templates are then matched among
+// themselves the same way, so that the `auto` threshold and the frames' scores are alike. That needs
+// every template to carry its shifted reads (recorded with the shift search on).
+bool matched_shifted(const ObjectSpec& object, const std::vector<const Template*>& templates) {
+  const std::size_t n = search_shifts().size() - 1;
+  return object.shift_search && !templates.empty() &&
+         std::all_of(templates.begin(), templates.end(), [&](const Template* t) { return t->shifted.size() == n; });
+}
+
+// What a template's score loses per half cell of shift, in the score's units.
+double shift_penalty(const ObjectSpec& object, const std::vector<const Template*>& templates) {
+  return kShiftPenaltyVoxels * one_voxel_of_score(object, templates);
+}
+
+// How the templates of an object are matched among themselves, from all of them.
+struct SelfMatch {
+  bool shifted = false;
+  double per_half_cell = 0.0;
+  double one_cell = 0.0;
+};
+
+SelfMatch self_match(const ObjectSpec& object, const std::vector<const Template*>& templates) {
+  return {matched_shifted(object, templates), shift_penalty(object, templates), one_voxel_of_score(object, templates)};
+}
+
+// Template t against u, as a frame recorded as t would score against u.
+double template_score(const Template& t, const Template& u, const ObjectSpec& object, const VoxelWeights* weights,
+                      const SelfMatch& how) {
+  double best = match_score(t.bits, u.bits, object.scoring, weights);
+  if (!how.shifted) return best;
+  const auto& shifts = search_shifts();
+  for (std::size_t i = 0; i < t.shifted.size(); ++i)
+    best = std::max(best, match_score(t.shifted[i], u.bits, object.scoring, weights) -
+                              how.per_half_cell * shifts[i + 1].cwiseAbs().sum());
+  return best;
+}
+
 // Leave-one-out: how well does each template match its own label without itself? Those scores are
 // what a genuine frame of a known state can be expected to reach.
 struct LeaveOneOut {
@@ -121,17 +168,18 @@ struct LeaveOneOut {
   std::vector<const Template*> of;  // the template of each score
   double median = 0.0;
   double sigma = 0.0;  // robust spread (MAD scaled to sigma), floored at one voxel
+  double one_cell = 0.0;  // what one voxel more or less is worth in the score
 };
 
 LeaveOneOut same_label_leave_one_out(const ObjectSpec& object, const std::vector<const Template*>& templates,
-                                     const VoxelWeights* weights) {
+                                     const VoxelWeights* weights, const SelfMatch& how) {
   LeaveOneOut r;
   for (const Template* t : templates) {
     double best = -1.0;
     for (const Template* u : templates)
-      if (u != t && u->label == t->label) best = std::max(best, match_score(t->bits, u->bits, object.scoring, weights));
+      if (u != t && u->label == t->label) best = std::max(best, template_score(*t, *u, object, weights, how));
     if (best < 0.0) continue;
-    r.scores.push_back(best);
+    r.scores.push_back(std::max(best, 0.0));
     r.of.push_back(t);
   }
   if (r.scores.empty()) return r;
@@ -139,16 +187,16 @@ LeaveOneOut same_label_leave_one_out(const ObjectSpec& object, const std::vector
   r.median = median_of(r.scores);
   std::vector<double> dev;
   for (double v : r.scores) dev.push_back(std::abs(v - r.median));
-  r.sigma = std::max(1.4826 * median_of(dev), 1.0 / static_cast<double>(object.grid.cells()));
+  r.one_cell = how.one_cell;
+  r.sigma = std::max(1.4826 * median_of(dev), r.one_cell);
   return r;
 }
 
 // The threshold below the leave-one-out scores (docs/method.md#rejection); nullopt without any.
-std::optional<double> threshold_below(const LeaveOneOut& loo, const ObjectSpec& object) {
+std::optional<double> threshold_below(const LeaveOneOut& loo) {
   if (loo.scores.empty()) return std::nullopt;
-  const double one_cell = 1.0 / static_cast<double>(object.grid.cells());
   const double lowest = *std::min_element(loo.scores.begin(), loo.scores.end());
-  return std::clamp(std::min(lowest - one_cell, loo.median - 4.0 * loo.sigma), 0.0, 1.0);
+  return std::clamp(std::min(lowest - loo.one_cell, loo.median - 4.0 * loo.sigma), 0.0, 1.0);
 }
 
 // The warning of auto_threshold_outlier, from scores already computed.
@@ -161,19 +209,19 @@ std::optional<std::string> outlier_warning(const LeaveOneOut& loo, const ObjectS
   return fmt::format("{}: this '{}' template matches the other '{}' templates at {:.3f} at best (the median template: "
                      "{:.3f}), and so sets the auto reject threshold of {} to {:.3f}: if something was in the way or "
                      "the robot was badly localised, re-record it",
-                     name, t.label, t.label, loo.scores[lowest], loo.median, object.id, *threshold_below(loo, object));
+                     name, t.label, t.label, loo.scores[lowest], loo.median, object.id, *threshold_below(loo));
 }
 
 }  // namespace
 
 std::optional<double> auto_reject_threshold(const ObjectSpec& object, const std::vector<const Template*>& templates,
                                             const VoxelWeights* weights) {
-  return threshold_below(same_label_leave_one_out(object, templates, weights), object);
+  return threshold_below(same_label_leave_one_out(object, templates, weights, self_match(object, templates)));
 }
 
 std::optional<std::string> auto_threshold_outlier(const ObjectSpec& object, const std::vector<const Template*>& templates,
                                                   const VoxelWeights* weights) {
-  return outlier_warning(same_label_leave_one_out(object, templates, weights), object);
+  return outlier_warning(same_label_leave_one_out(object, templates, weights, self_match(object, templates)), object);
 }
 
 namespace {
@@ -183,10 +231,13 @@ namespace {
 // candidate the winning template used.
 template <typename ScoreFn>
 std::size_t rank_labels(Classification& c, std::size_t bits, const ObjectSpec& object,
-                        const std::vector<const Template*>& templates, double reject_threshold, ScoreFn score) {
+                        const std::vector<const Template*>& templates, const LabelThresholds& thresholds,
+                        ScoreFn score) {
   c.object_id = object.id;
   c.model = object.model;
-  c.threshold = reject_threshold;
+  if (thresholds.size() != object.labels.size())
+    throw Error(fmt::format("object '{}': {} reject thresholds for {} labels", object.id, thresholds.size(),
+                            object.labels.size()));
   if (templates.empty()) throw Error(fmt::format("no templates for object '{}': record some first", object.id));
 
   // Best score per label; labels in report order make ties deterministic.
@@ -223,51 +274,50 @@ std::size_t rank_labels(Classification& c, std::size_t bits, const ObjectSpec& o
     c.runner_up = object.labels[second];
     c.runner_up_score = best[second];
   }
-  c.rejected = c.score < reject_threshold;
+  c.threshold = thresholds[win];
+  c.rejected = c.score < c.threshold;
   c.label = c.rejected ? object.on_reject : c.best_match;
   return used[win];
 }
 
 }  // namespace
 
+LabelThresholds same_threshold(const ObjectSpec& object, double reject_threshold) {
+  return LabelThresholds(object.labels.size(), reject_threshold);
+}
+
 Classification classify_signature(const Signature& signature, std::size_t points, const ObjectSpec& object,
                                   const std::vector<const Template*>& templates, double reject_threshold,
+                                  const VoxelWeights* weights) {
+  return classify_signature(signature, points, object, templates, same_threshold(object, reject_threshold), weights);
+}
+
+Classification classify_signature(const Signature& signature, std::size_t points, const ObjectSpec& object,
+                                  const std::vector<const Template*>& templates, const LabelThresholds& thresholds,
                                   const VoxelWeights* weights) {
   Classification c;
   c.points = points;
   c.signature = signature;
-  rank_labels(c, signature.size(), object, templates, reject_threshold, [&](const Template& t) {
+  rank_labels(c, signature.size(), object, templates, thresholds, [&](const Template& t) {
     return std::pair{match_score(signature, t.bits, object.scoring, weights), std::size_t{0}};
   });
   return c;
 }
 
-const std::vector<Eigen::Vector3i>& search_shifts() {
-  static const std::vector<Eigen::Vector3i> shifts = [] {
-    std::vector<Eigen::Vector3i> v{Eigen::Vector3i::Zero()};
-    for (int y = -1; y <= 1; ++y)
-      for (int x = -1; x <= 1; ++x)
-        if (x != 0 || y != 0) v.emplace_back(x, y, 0);
-    return v;
-  }();
-  return shifts;
-}
-
-std::vector<ShiftedSignature> shifted_signatures(const HalfCellOccupancy& half, std::uint32_t min_points) {
-  std::vector<ShiftedSignature> out;
-  for (const Eigen::Vector3i& s : search_shifts())
-    out.push_back({s, signature_from_counts(shifted_occupancy(half, s).counts, min_points)});
-  return out;
+Classification classify_shifted(const std::vector<ShiftedSignature>& candidates, std::size_t points,
+                                const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                double reject_threshold, const VoxelWeights* weights) {
+  return classify_shifted(candidates, points, object, templates, same_threshold(object, reject_threshold), weights);
 }
 
 Classification classify_shifted(const std::vector<ShiftedSignature>& candidates, std::size_t points,
                                 const ObjectSpec& object, const std::vector<const Template*>& templates,
-                                double reject_threshold, const VoxelWeights* weights) {
+                                const LabelThresholds& thresholds, const VoxelWeights* weights) {
   if (candidates.empty()) throw Error(fmt::format("object '{}': no signatures to classify", object.id));
-  const double per_half_cell = kShiftPenaltyVoxels / static_cast<double>(std::max<std::size_t>(object.grid.cells(), 1));
+  const double per_half_cell = shift_penalty(object, templates);
   Classification c;
   c.points = points;
-  const std::size_t k = rank_labels(c, candidates.front().signature.size(), object, templates, reject_threshold,
+  const std::size_t k = rank_labels(c, candidates.front().signature.size(), object, templates, thresholds,
                                     [&](const Template& t) {
                                       std::pair<double, std::size_t> best{-1.0, 0};
                                       for (std::size_t i = 0; i < candidates.size(); ++i) {
@@ -281,15 +331,23 @@ Classification classify_shifted(const std::vector<ShiftedSignature>& candidates,
                                     });
   c.signature = candidates[k].signature;
   c.shift = candidates[k].shift;
-  // Rejection compares the unshifted best score with the threshold, as `reject_below: auto` derives
-  // it from unshifted templates: the best over nine placements would let an obstruction through.
-  const auto zero = std::find_if(candidates.begin(), candidates.end(),
-                                 [](const ShiftedSignature& s) { return s.shift.isZero(); });
-  const Signature& unshifted = zero != candidates.end() ? zero->signature : candidates[k].signature;
-  double plain = 0.0;
-  for (const Template* t : templates)
-    if (object.has_label(t->label)) plain = std::max(plain, match_score(unshifted, t->bits, object.scoring, weights));
-  c.rejected = plain < reject_threshold;
+  if (matched_shifted(object, templates)) {
+    // The templates were matched among themselves shifted too, so the threshold is of such scores.
+    c.rejected = c.score < c.threshold;
+  } else {
+    // Templates recorded without their shifted reads: the threshold is of unshifted scores, and the
+    // best over nine placements would let an obstruction through. A threshold of the winning label
+    // alone is met by that label's templates alone.
+    const auto zero = std::find_if(candidates.begin(), candidates.end(),
+                                   [](const ShiftedSignature& s) { return s.shift.isZero(); });
+    const Signature& unshifted = zero != candidates.end() ? zero->signature : candidates[k].signature;
+    const bool own_label = !object.reject_below.per_label.empty();
+    double plain = 0.0;
+    for (const Template* t : templates)
+      if (own_label ? t->label == c.best_match : object.has_label(t->label))
+        plain = std::max(plain, match_score(unshifted, t->bits, object.scoring, weights));
+    c.rejected = plain < c.threshold;
+  }
   c.label = c.rejected ? object.on_reject : c.best_match;
   return c;
 }
@@ -302,25 +360,46 @@ ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Templat
   }
   if (object_.scoring == Scoring::discriminative) weights_ = learn_voxel_weights(object_, templates_);
   const VoxelWeights* w = weights_.empty() ? nullptr : &weights_;
-  if (object_.reject_below.kind == RejectRule::Kind::fixed) threshold_ = object_.reject_below.threshold;
-  if (object_.reject_below.kind == RejectRule::Kind::automatic) {
+  const RejectRule& rule = object_.reject_below;
+  const SelfMatch how = self_match(object_, templates_);
+  thresholds_.assign(object_.labels.size(), 0.0);
+  if (rule.kind == RejectRule::Kind::fixed) thresholds_.assign(object_.labels.size(), rule.threshold);
+  if (rule.kind == RejectRule::Kind::automatic) {
     // One leave-one-out pass gives both the threshold and the warning about it.
-    const LeaveOneOut loo = same_label_leave_one_out(object_, templates_, w);
-    const auto t = threshold_below(loo, object_);
+    const LeaveOneOut loo = same_label_leave_one_out(object_, templates_, w, how);
+    const auto t = threshold_below(loo);
     auto_unavailable_ = !t.has_value();
-    threshold_ = t.value_or(0.0);
+    thresholds_.assign(object_.labels.size(), t.value_or(0.0));
     threshold_outlier_ = outlier_warning(loo, object_);
+  }
+  for (const RejectRule::PerLabel& p : rule.per_label) {
+    const auto l = static_cast<std::size_t>(std::find(object_.labels.begin(), object_.labels.end(), p.label) -
+                                            object_.labels.begin());
+    if (l == object_.labels.size()) continue;  // the site parser allows listed labels only
+    if (p.kind == RejectRule::Kind::fixed) {
+      thresholds_[l] = p.threshold;
+      continue;
+    }
+    std::vector<const Template*> own;
+    for (const Template* t : templates_)
+      if (t->label == p.label) own.push_back(t);
+    const LeaveOneOut loo = same_label_leave_one_out(object_, own, w, how);
+    const auto t = threshold_below(loo);
+    if (!t) auto_unavailable_ = true;
+    thresholds_[l] = t.value_or(0.0);
+    if (auto warning = outlier_warning(loo, object_))
+      threshold_outlier_ = threshold_outlier_ ? *threshold_outlier_ + "; " + *warning : *warning;
   }
 }
 
 Classification ObjectMatcher::classify(const Signature& signature, std::size_t points) const {
-  return classify_signature(signature, points, object_, templates_, threshold_, weights_.empty() ? nullptr : &weights_);
+  return classify_signature(signature, points, object_, templates_, thresholds_, weights_.empty() ? nullptr : &weights_);
 }
 
 Classification ObjectMatcher::classify(const HalfCellOccupancy& half) const {
   const AreaOccupancy zero = shifted_occupancy(half, Eigen::Vector3i::Zero());
   return classify_shifted(shifted_signatures(half, object_.min_points), zero.points_in_area, object_, templates_,
-                          threshold_, weights_.empty() ? nullptr : &weights_);
+                          thresholds_, weights_.empty() ? nullptr : &weights_);
 }
 
 Classification ObjectMatcher::classify(const Frame& frame, const Eigen::Isometry3d& W_T_S) const {
@@ -338,9 +417,9 @@ void SiteClassifier::refresh() {
   loaded_ = true;
 }
 
-double SiteClassifier::threshold(const std::string& object_id) const {
+LabelThresholds SiteClassifier::thresholds(const std::string& object_id) const {
   const auto it = matchers_.find(object_id);
-  return it == matchers_.end() ? 0.0 : it->second.threshold();
+  return it == matchers_.end() ? LabelThresholds{} : it->second.thresholds();
 }
 
 const ObjectMatcher* SiteClassifier::matcher(const std::string& object_id) const {

@@ -281,4 +281,22 @@ std::vector<Eigen::Vector3f> crop_to_area(const std::vector<Eigen::Vector3f>& po
   return out;
 }
 
+const std::vector<Eigen::Vector3i>& search_shifts() {
+  static const std::vector<Eigen::Vector3i> shifts = [] {
+    std::vector<Eigen::Vector3i> v{Eigen::Vector3i::Zero()};
+    for (int y = -1; y <= 1; ++y)
+      for (int x = -1; x <= 1; ++x)
+        if (x != 0 || y != 0) v.emplace_back(x, y, 0);
+    return v;
+  }();
+  return shifts;
+}
+
+std::vector<ShiftedSignature> shifted_signatures(const HalfCellOccupancy& half, std::uint32_t min_points) {
+  std::vector<ShiftedSignature> out;
+  for (const Eigen::Vector3i& s : search_shifts())
+    out.push_back({s, signature_from_counts(shifted_occupancy(half, s).counts, min_points)});
+  return out;
+}
+
 }  // namespace cbostm

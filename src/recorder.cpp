@@ -25,6 +25,11 @@ Template record_template(const Frame& frame, const Eigen::Isometry3d& W_T_S, con
   t.recorded_at = recorded_at;
   t.points = occ.points_in_area;
   t.bits = signature_from_counts(occ.counts, object.min_points);
+  if (object.shift_search) {
+    const HalfCellOccupancy half = count_half_cell_occupancy(frame.points, W_T_S, object.area, object.grid);
+    for (const ShiftedSignature& s : shifted_signatures(half, object.min_points))
+      if (!s.shift.isZero()) t.shifted.push_back(s.signature);
+  }
   return t;
 }
 

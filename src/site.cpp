@@ -61,6 +61,15 @@ GridShape parse_grid(const yaml::Reader& r, const YAML::Node& node) {
   return {static_cast<int>(n[0]), static_cast<int>(n[1]), static_cast<int>(n[2])};
 }
 
+// One reject threshold: a number in [0, 1] or auto.
+std::pair<RejectRule::Kind, double> parse_threshold(const yaml::Reader& r, const YAML::Node& node, const std::string& key) {
+  if (node.IsScalar() && node.Scalar() == "auto") return {RejectRule::Kind::automatic, 0.0};
+  if (!node.IsScalar()) r.fail(node, key, "expected a number in [0, 1] or auto");
+  const double v = r.as_number(node, key);
+  if (v < 0.0 || v > 1.0) r.fail(node, key, fmt::format("{} is outside [0, 1]", v));
+  return {RejectRule::Kind::fixed, v};
+}
+
 TimeWindow parse_window(const yaml::Reader& r, const YAML::Node& node) {
   const std::string text = r.as_string(node, "during");
   int h1 = 0, m1 = 0, h2 = 0, m2 = 0;
@@ -157,13 +166,18 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
     o.min_area_points = static_cast<std::uint32_t>(v);
   }
   if (const YAML::Node rb = node["reject_below"]; rb.IsDefined()) {
-    if (rb.IsScalar() && rb.Scalar() == "auto") {
-      o.reject_below.kind = RejectRule::Kind::automatic;
+    if (rb.IsMap()) {
+      if (rb.size() == 0) r.fail(rb, "reject_below", "expected a map of labels -> number in [0, 1] or auto");
+      for (const auto& kv : rb) {
+        const std::string label = kv.first.Scalar();
+        if (!o.has_label(label)) r.fail(kv.first, "reject_below", fmt::format("'{}' is not one of the labels", label));
+        const auto [kind, v] = parse_threshold(r, kv.second, "reject_below." + label);
+        o.reject_below.per_label.push_back({label, kind, v});
+      }
     } else {
-      if (!rb.IsScalar()) r.fail(rb, "reject_below", "expected a number in [0, 1] or auto");
-      const double v = r.as_number(rb, "reject_below");
-      if (v < 0.0 || v > 1.0) r.fail(rb, "reject_below", fmt::format("{} is outside [0, 1]", v));
-      o.reject_below = {RejectRule::Kind::fixed, v};
+      const auto [kind, v] = parse_threshold(r, rb, "reject_below");
+      o.reject_below.kind = kind;
+      o.reject_below.threshold = v;
     }
   }
   if (node["on_reject"].IsDefined()) {
@@ -171,6 +185,10 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
     if (o.on_reject != "unknown" && !o.has_label(o.on_reject))
       r.fail(node["on_reject"], "on_reject", fmt::format("'{}' is not one of the labels, nor unknown", o.on_reject));
   }
+  for (const auto& p : o.reject_below.per_label)
+    if (p.label == o.on_reject)
+      r.fail(node["reject_below"], "reject_below",
+             fmt::format("'{}' is the on_reject label, which has no templates to be judged against", p.label));
   if (node["score"].IsDefined()) {
     const std::string s = r.string(node, "score");
     if (s == "agreement") o.scoring = Scoring::agreement;

@@ -1,6 +1,7 @@
 #include <cbostm/template_store.hpp>
 
 #include <cbostm/error.hpp>
+#include <cbostm/occupancy.hpp>
 #include <cbostm/site.hpp>
 
 #include <cbostm/atomic_file.hpp>
@@ -17,10 +18,11 @@ namespace {
 
 constexpr std::string_view kFormat = "cbostm-template/1";
 
-std::string format_bits(const Signature& bits, const GridShape& g) {
+std::string format_bits(const Signature& bits, const GridShape& g, std::string_view indent = "  ") {
   std::string out;
   for (int z = 0; z < g.nz; ++z) {
-    out += "  - \"";
+    out += indent;
+    out += "- \"";
     for (int y = 0; y < g.ny; ++y) {
       if (y > 0) out += ' ';
       for (int x = 0; x < g.nx; ++x) out += bits.test(g.index(x, y, z)) ? '1' : '0';
@@ -71,7 +73,7 @@ Template read_template_file(const std::filesystem::path& path) {
   const yaml::Reader r(path);
   if (!root.IsDefined() || root.IsNull()) throw Error(fmt::format("{}: the template file is empty", path.string()));
   r.expect_map(root, "template", {"format", "object", "label", "robot", "grid", "fingerprint", "source", "recorded_at",
-                                  "points", "occupied", "bits", "reference"});
+                                  "points", "occupied", "bits", "shifted", "reference"});
   if (const std::string f = r.string(root, "format"); f != kFormat)
     r.fail(root["format"], "format", fmt::format("'{}' is not {} (re-record the template)", f, kFormat));
   Template t;
@@ -96,6 +98,20 @@ Template read_template_file(const std::filesystem::path& path) {
     t.points = static_cast<std::size_t>(p);
   }
   t.bits = parse_bits(r, r.required(root, "bits"), t.grid);
+  if (const YAML::Node sh = root["shifted"]; sh.IsDefined()) {
+    const auto& shifts = search_shifts();
+    if (!sh.IsSequence() || sh.size() + 1 != shifts.size())
+      r.fail(sh, "shifted", fmt::format("expected the {} shifts of the shift search", shifts.size() - 1));
+    for (std::size_t i = 0; i < sh.size(); ++i) {
+      r.expect_map(sh[i], "shifted", {"shift", "bits"});
+      const YAML::Node at = r.required(sh[i], "shift");
+      const Eigen::Vector3i& want = shifts[i + 1];
+      if (!at.IsSequence() || at.size() != 2 || r.as_integer(at[0], "shifted.shift") != want.x() ||
+          r.as_integer(at[1], "shifted.shift") != want.y())
+        r.fail(at, "shifted.shift", fmt::format("entry {} must be [{}, {}]", i + 1, want.x(), want.y()));
+      t.shifted.push_back(parse_bits(r, r.required(sh[i], "bits"), t.grid));
+    }
+  }
   if (root["reference"].IsDefined()) {
     const std::filesystem::path ref = r.string(root, "reference");
     t.reference = ref.is_absolute() ? ref : path.parent_path() / ref;
@@ -127,6 +143,19 @@ void write_template_file(const std::filesystem::path& path, const Template& t) {
   }
   text += "# one line per z layer, bottom first; in each, rows y = 0.. separated by spaces, x from left to right\n";
   text += "bits:\n" + format_bits(t.bits, t.grid);
+  if (!t.shifted.empty()) {
+    const auto& shifts = search_shifts();
+    if (t.shifted.size() + 1 != shifts.size())
+      throw Error(fmt::format("{}: template has {} shifted signatures, not {}", path.string(), t.shifted.size(),
+                              shifts.size() - 1));
+    text += "# the same area moved by [x, y] half cells, as the shift search reads it\nshifted:\n";
+    for (std::size_t i = 0; i < t.shifted.size(); ++i) {
+      if (t.shifted[i].size() != t.grid.cells())
+        throw Error(fmt::format("{}: shifted signature {} has {} bits", path.string(), i + 1, t.shifted[i].size()));
+      text += fmt::format("  - shift: [{}, {}]\n    bits:\n", shifts[i + 1].x(), shifts[i + 1].y());
+      text += format_bits(t.shifted[i], t.grid, "      ");
+    }
+  }
   write_file_atomically(path, text);
 }
 

@@ -56,7 +56,8 @@ using VoxelWeights = std::vector<float>;
                                  const VoxelWeights* weights = nullptr);
 
 // The `auto` reject threshold from the templates themselves: for each template, its best score
-// against the other templates of the same label (leave-one-out); the threshold sits below that
+// against the other templates of the same label (leave-one-out), at its best shift when the object
+// searches shifts and every template carries its shifted reads; the threshold sits below that
 // distribution by a robust margin (docs/method.md). nullopt when no label has two templates.
 [[nodiscard]] std::optional<double> auto_reject_threshold(const ObjectSpec& object,
                                                           const std::vector<const Template*>& templates,
@@ -68,36 +69,44 @@ using VoxelWeights = std::vector<float>;
                                                                 const std::vector<const Template*>& templates,
                                                                 const VoxelWeights* weights = nullptr);
 
+// The reject threshold of a best match of each label, in ObjectSpec::labels order; 0 never rejects.
+using LabelThresholds = std::vector<double>;
+// One threshold for every label of `object`.
+[[nodiscard]] LabelThresholds same_threshold(const ObjectSpec& object, double reject_threshold);
+
 // Classifies one object from its signature. `templates` must all belong to `object`.
 [[nodiscard]] Classification classify_signature(const Signature& signature, std::size_t points,
                                                 const ObjectSpec& object,
                                                 const std::vector<const Template*>& templates,
                                                 double reject_threshold, const VoxelWeights* weights = nullptr);
+[[nodiscard]] Classification classify_signature(const Signature& signature, std::size_t points,
+                                                const ObjectSpec& object,
+                                                const std::vector<const Template*>& templates,
+                                                const LabelThresholds& thresholds,
+                                                const VoxelWeights* weights = nullptr);
 
-// The area's signature read at one shift (ShiftedSignature::shift in half cells along its axes).
-struct ShiftedSignature {
-  Eigen::Vector3i shift = Eigen::Vector3i::Zero();
-  Signature signature;
-};
 
-// The shift search's placements: x and y each at -1, 0 and +1 half cell (9), zero first. Shifts
-// along z too (27) measured no better (docs/method.md#shift-search).
-[[nodiscard]] const std::vector<Eigen::Vector3i>& search_shifts();
-
-// What a template's score loses per half cell of shift (L1), in voxels of the grid (times
-// 1 / cells): a shift must explain 5 more voxels than the area as it is. Without it a door leaf
-// read half a cell off passes for the next opening angle; 4 to 8 measured alike.
+// What a template's score loses per half cell of shift (L1), in voxels: a shift must explain 5 more
+// voxels than the area as it is. A voxel is 1/N of the agreement score but about 1/k of the Jaccard
+// score (k occupied cells, the templates' median), so the penalty is in the score's own units.
+// Without it a door leaf read half a cell off passes for the next opening angle; 4 to 8 measured
+// alike.
 inline constexpr double kShiftPenaltyVoxels = 5.0;
 
-// The signatures of `half` at every shift of search_shifts(), bits set from min_points.
-[[nodiscard]] std::vector<ShiftedSignature> shifted_signatures(const HalfCellOccupancy& half, std::uint32_t min_points);
 
 // As classify_signature, each template scoring its best over `candidates` (less the shift
 // penalty); the result carries the signature and the shift of the winning template's best.
-// `candidates` must not be empty.
+// `candidates` must not be empty. When every template carries its shifted reads
+// (Template::shifted), that best score is what the threshold judges, as the `auto` threshold was
+// worked out from such scores; otherwise the unshifted signature must reach it (against the winning
+// label's templates, with thresholds of one label alone).
 [[nodiscard]] Classification classify_shifted(const std::vector<ShiftedSignature>& candidates, std::size_t points,
                                               const ObjectSpec& object, const std::vector<const Template*>& templates,
                                               double reject_threshold, const VoxelWeights* weights = nullptr);
+[[nodiscard]] Classification classify_shifted(const std::vector<ShiftedSignature>& candidates, std::size_t points,
+                                              const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                              const LabelThresholds& thresholds,
+                                              const VoxelWeights* weights = nullptr);
 
 // Everything one object needs to be classified, worked out once from its templates: the score
 // (`auto` resolved by choose_scoring), the reject threshold in force and, for the discriminative
@@ -118,8 +127,10 @@ class ObjectMatcher {
   // How `score: auto` was resolved; nullopt when the site names the score.
   [[nodiscard]] const std::optional<ScoringChoice>& scoring_choice() const { return choice_; }
   [[nodiscard]] const std::vector<const Template*>& templates() const { return templates_; }
-  [[nodiscard]] double threshold() const { return threshold_; }
-  // True when reject_below is auto but no label has two templates, so nothing is rejected.
+  // The reject threshold in force for a best match of each label (ObjectSpec::labels order).
+  [[nodiscard]] const LabelThresholds& thresholds() const { return thresholds_; }
+  // True when reject_below is auto but no label (or, per label, a listed label) has two templates,
+  // so nothing (of it) is rejected.
   [[nodiscard]] bool auto_threshold_unavailable() const { return auto_unavailable_; }
   // See auto_threshold_outlier (reject_below: auto only).
   [[nodiscard]] const std::optional<std::string>& threshold_outlier() const { return threshold_outlier_; }
@@ -129,7 +140,7 @@ class ObjectMatcher {
   std::optional<ScoringChoice> choice_;
   std::vector<const Template*> templates_;
   VoxelWeights weights_;
-  double threshold_ = 0.0;
+  LabelThresholds thresholds_;
   bool auto_unavailable_ = false;
   std::optional<std::string> threshold_outlier_;
 };
@@ -149,7 +160,8 @@ class SiteClassifier {
                                                      const std::optional<std::string>& only = std::nullopt);
   [[nodiscard]] Classification classify_object(const Frame& frame, const Eigen::Isometry3d& W_T_S,
                                                const ObjectSpec& object);
-  [[nodiscard]] double threshold(const std::string& object_id) const;
+  // The object's ObjectMatcher::thresholds(); empty for an unknown object.
+  [[nodiscard]] LabelThresholds thresholds(const std::string& object_id) const;
   // The matcher of an object with templates; nullptr for one without (or unknown).
   [[nodiscard]] const ObjectMatcher* matcher(const std::string& object_id) const;
 

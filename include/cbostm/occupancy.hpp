@@ -59,6 +59,19 @@ struct HalfCellOccupancy {
 // Bit i is set where counts[i] >= min_points (min_points >= 1).
 [[nodiscard]] Signature signature_from_counts(const std::vector<std::uint32_t>& counts, std::uint32_t min_points);
 
+// The area's signature read at one shift (ShiftedSignature::shift in half cells along its axes).
+struct ShiftedSignature {
+  Eigen::Vector3i shift = Eigen::Vector3i::Zero();
+  Signature signature;
+};
+
+// The shift search's placements: x and y each at -1, 0 and +1 half cell (9), zero first. Shifts
+// along z too (27) measured no better (docs/method.md#shift-search).
+[[nodiscard]] const std::vector<Eigen::Vector3i>& search_shifts();
+
+// The signatures of `half` at every shift of search_shifts(), bits set from min_points.
+[[nodiscard]] std::vector<ShiftedSignature> shifted_signatures(const HalfCellOccupancy& half, std::uint32_t min_points);
+
 // The points inside the area, in the world frame (for pose estimation and previews).
 [[nodiscard]] std::vector<Eigen::Vector3f> crop_to_area(const std::vector<Eigen::Vector3f>& points,
                                                         const Eigen::Isometry3d& W_T_S, const AreaBox& area);

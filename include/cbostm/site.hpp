@@ -22,10 +22,21 @@ enum class Scoring {
 };
 [[nodiscard]] const char* to_string(Scoring s);
 
+// Site file `reject_below`: when a best match counts as "none of the known shapes".
 struct RejectRule {
   enum class Kind { never, fixed, automatic };
-  Kind kind = Kind::never;
-  double threshold = 0.0;  // for Kind::fixed, in [0, 1]
+  Kind kind = Kind::never;  // for every label alike
+  double threshold = 0.0;   // for Kind::fixed, in [0, 1]
+  // `reject_below: {LABEL: number|auto, ...}` (then `kind` is never): a best match of a listed
+  // label is judged against that label's own threshold, `auto` from that label's templates alone; a
+  // label not listed is never rejected. For an object with one tight shape (a closed window) and
+  // one family of shapes too wide to record whole (a window open in any of its ways).
+  struct PerLabel {
+    std::string label;
+    Kind kind = Kind::fixed;  // fixed or automatic
+    double threshold = 0.0;
+  };
+  std::vector<PerLabel> per_label;
 };
 
 struct RobotSpec {

@@ -24,6 +24,10 @@ struct Template {
   std::string recorded_at;  // ISO 8601, UTC
   std::size_t points = 0;   // points in the area when recorded
   Signature bits;
+  // The area as the frame showed it moved by search_shifts()[1..] half cells, in that order (see
+  // occupancy.hpp): what the shift search would have read, so that the `auto` threshold can be
+  // worked out from shifted matches as frames are scored. Empty in templates recorded without it.
+  std::vector<Signature> shifted;
   // Optional reference cloud of the object for pose estimation: a PCD of the cropped points in the
   // world frame, stored beside the template file (relative path in the file, absolute here).
   std::filesystem::path reference;

@@ -55,6 +55,9 @@ std::string site_yaml(const World& world) {
     y += fmt::format("    grid: [{}, {}, {}]\n", o.grid.nx, o.grid.ny, o.grid.nz);
     y += fmt::format("    labels: {}\n", list(o.labels));
     if (o.model == Model::extinguisher) y += "    reject_below: auto\n    on_reject: obstructed\n";
+    // A closed window is one tight shape; an open one any of many (either sash, any angle), too many
+    // to record: a frame unlike the closed templates is open.
+    if (o.model == Model::window) y += "    reject_below: { closed: auto }\n    on_reject: open\n";
     if (const std::optional<Hinge> h = object_hinge(o)) {  // the leaf frame O turns about it; opening is positive
       auto n = [](double v) { return std::abs(v) < 5e-7 ? 0.0 : v; };  // no "-0"
       // A door's labels name the nearest of 0, 22.5, ..., 90 deg: a measured opening picks the label.

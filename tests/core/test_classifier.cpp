@@ -114,6 +114,55 @@ TEST_F(Classifier, ATemplateRecordedWithABoxInTheWayIsNamedAsSettingTheThreshold
   EXPECT_EQ(m.threshold_outlier(), warning);
 }
 
+// The shift search scores a frame at its best placement; templates that carry their shifted reads
+// are matched among themselves the same way, so the auto threshold sits under what such frames
+// score, not under unshifted template-to-template scores, which localisation error spreads.
+TEST_F(Classifier, ShiftedReadsPutTheAutoThresholdUnderWhatShiftedFramesScore) {
+  const cbostm::ObjectSpec& o = site_.objects[0];
+  ASSERT_TRUE(o.shift_search);
+  // The robot believes itself a few cm off where it is (cells are 8.6 x 12 x 12 cm).
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> off(0.0, 0.035);
+  auto badly_localised = [&](cbostm::Frame f) {
+    f.W_T_S = Eigen::Translation3d(off(rng), off(rng), 0.0) * f.W_T_S;
+    return f;
+  };
+  std::vector<cbostm::Template> ts;
+  for (const std::string label : {"present", "missing"})
+    for (std::uint64_t i = 0; i < 8; ++i) {
+      const auto f = badly_localised(frame_of(label, 700 + i + (label == "missing" ? 50 : 0)));
+      ts.push_back(cbostm::record_template(f, f.W_T_S, o, label, "r1", "2026-12-12T00:00:00Z"));
+    }
+  for (const auto& t : ts) ASSERT_EQ(t.shifted.size(), cbostm::search_shifts().size() - 1);
+  std::vector<cbostm::Template> unshifted = ts;
+  std::vector<const cbostm::Template*> p, q;
+  for (auto& t : ts) p.push_back(&t);
+  for (auto& t : unshifted) {
+    t.shifted.clear();
+    q.push_back(&t);
+  }
+  const cbostm::ObjectMatcher shifted(o, p);
+  const cbostm::ObjectMatcher plain(o, q);
+  int known_rejected = 0, known_rejected_plain = 0, obstructed = 0, obstructed_plain = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    for (const std::string label : {"present", "missing"}) {
+      const auto f = badly_localised(frame_of(label, 5000 + seed + (label == "missing" ? 100 : 0)));
+      known_rejected += shifted.classify(f, f.W_T_S).rejected;
+      known_rejected_plain += plain.classify(f, f.W_T_S).rejected;
+    }
+    const auto f = badly_localised(frame_of("obstructed", 6000 + seed));
+    obstructed += shifted.classify(f, f.W_T_S).label == "obstructed";
+    obstructed_plain += plain.classify(f, f.W_T_S).label == "obstructed";
+  }
+  // Measured: thresholds 0.839 against 0.613; no known state rejected either way; obstructed 10 of
+  // 10 against 0 of 10.
+  EXPECT_GT(shifted.thresholds()[0], plain.thresholds()[0] + 0.1);
+  EXPECT_LE(known_rejected, 1);
+  EXPECT_LE(known_rejected_plain, 1);
+  EXPECT_GE(obstructed, 9);
+  EXPECT_LE(obstructed_plain, 3);
+}
+
 TEST_F(Classifier, ScoresAreTheSeedsAgreementFraction) {
   const auto f = frame_of("present", 5);
   const auto c = classify(f, 0.0);
@@ -135,7 +184,8 @@ TEST_F(Classifier, SiteClassifierSkipsObjectsOutOfViewAndRereadsTheStore) {
   cbostm::TemplateStore store(dir_ / "templates");
   for (const auto& t : templates_) (void)store.add(t);
   cbostm::SiteClassifier sc(site_, store);
-  EXPECT_GT(sc.threshold("ext_1"), 0.5);
+  ASSERT_FALSE(sc.thresholds("ext_1").empty());
+  EXPECT_GT(sc.thresholds("ext_1").front(), 0.5);
   const auto looking_away = cbostm::test::render_boxes(scene("present"), cbostm::test::look_at({0.8, 0, 1}, {0.8, -3, 1}), {}, 9);
   EXPECT_TRUE(sc.classify(looking_away, looking_away.W_T_S).empty());
   const auto f = frame_of("present", 10);

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "temp_dir.hpp"
+#include "template_fixtures.hpp"
 
 #include <filesystem>
 #include <initializer_list>
@@ -28,19 +29,10 @@ cbostm::ObjectSpec object_with(std::initializer_list<std::string> labels) {
 }
 
 cbostm::Template with_bits(const std::string& label, std::initializer_list<std::size_t> set) {
-  cbostm::Template t;
-  t.object_id = "thing";
-  t.label = label;
-  t.bits = cbostm::Signature(350);
-  for (std::size_t i : set) t.bits.set(i);
-  return t;
+  return cbostm::test::template_with_bits("thing", label, set);
 }
 
-std::vector<const cbostm::Template*> pointers(const std::vector<cbostm::Template>& ts) {
-  std::vector<const cbostm::Template*> p;
-  for (const auto& t : ts) p.push_back(&t);
-  return p;
-}
+using cbostm::test::pointers;
 
 TEST(ScoringChoice, MarginGrowsWithTheTemplates) {
   EXPECT_EQ(cbostm::scoring_switch_margin(4), 2U);
@@ -118,12 +110,10 @@ TEST(ScoringChoice, RenderedWindowsGetTheScoreThatReadsThemBetter) {
   d.scenes = {"window"};
   (void)cbostm::synth::write_dataset(d);
   const cbostm::Site site = cbostm::load_site(d.out / "site.yaml");
-  const cbostm::ObjectSpec& window = site.object("window_201");
-  std::vector<cbostm::Template> ts;
-  for (const auto& f : cbostm::list_split(d.out, "train", site)) {
-    const cbostm::Frame frame = cbostm::read_frame(f.file);
-    ts.push_back(cbostm::record_template(frame, frame.W_T_S, window, f.label, "", "2026-12-12T00:00:00Z"));
-  }
+  // The score alone: without the closed label's own reject threshold the site gives it.
+  cbostm::ObjectSpec window = site.object("window_201");
+  window.reject_below = {};
+  const std::vector<cbostm::Template> ts = cbostm::test::record_split(d.out, site, window);
   const cbostm::ObjectMatcher chosen(window, pointers(ts));
   ASSERT_TRUE(chosen.scoring_choice().has_value());
   EXPECT_EQ(chosen.object().scoring, cbostm::Scoring::jaccard) << chosen.scoring_choice()->summary();

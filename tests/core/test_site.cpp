@@ -137,6 +137,34 @@ TEST(Site, HingeAnglesNameLabelsAndPickTheNearest) {
   }
 }
 
+TEST(Site, RejectBelowPerLabel) {
+  TempDir dir;
+  const std::string per_label = replaced(kValidSite, "reject_below: 0.9", "reject_below: { present: auto, missing: 0.8 }");
+  const cbostm::Site site = cbostm::load_site(dir.write("site.yaml", per_label));
+  const cbostm::RejectRule& rule = site.object("ext_1").reject_below;
+  EXPECT_EQ(rule.kind, cbostm::RejectRule::Kind::never);
+  ASSERT_EQ(rule.per_label.size(), 2U);
+  EXPECT_EQ(rule.per_label[0].label, "present");
+  EXPECT_EQ(rule.per_label[0].kind, cbostm::RejectRule::Kind::automatic);
+  EXPECT_EQ(rule.per_label[1].label, "missing");
+  EXPECT_EQ(rule.per_label[1].kind, cbostm::RejectRule::Kind::fixed);
+  EXPECT_DOUBLE_EQ(rule.per_label[1].threshold, 0.8);
+
+  struct Case {
+    std::string to, expect;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"reject_below: { gone: auto }", ":18: reject_below: 'gone' is not one of the labels"},
+           {"reject_below: { present: 1.2 }", ":18: reject_below.present: 1.2 is outside [0, 1]"},
+           {"reject_below: { present: [0.9] }", ":18: reject_below.present: expected a number in [0, 1] or auto"},
+           {"reject_below: { obstructed: auto }", "'obstructed' is the on_reject label"},
+           {"reject_below: {}", ":18: reject_below: expected a map of labels"},
+       }) {
+    const std::string msg = load_error(replaced(kValidSite, "reject_below: 0.9", c.to));
+    EXPECT_NE(msg.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << msg;
+  }
+}
+
 TEST(Site, EmptyOrMissingFileIsAnError) {
   EXPECT_NE(load_error("").find("empty"), std::string::npos);
   EXPECT_NE(load_error("objects: []\n").find("non-empty list"), std::string::npos);

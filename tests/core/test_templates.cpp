@@ -1,4 +1,5 @@
 #include <cbostm/error.hpp>
+#include <cbostm/occupancy.hpp>
 #include <cbostm/site.hpp>
 #include <cbostm/template_store.hpp>
 
@@ -100,6 +101,35 @@ TEST(Templates, DamagedFilesAreRefusedWithFileAndLine) {
   EXPECT_NE(msg.find("expected 9 layers"), std::string::npos) << msg;
   msg = error_of([&] { (void)cbostm::read_template_file(dir.write("cut.yaml", good.substr(0, good.size() / 2))); });
   EXPECT_NE(msg.find("cut.yaml"), std::string::npos) << msg;
+}
+
+TEST(Templates, ShiftedReadsRoundTripAndAreChecked) {
+  TempDir dir;
+  const cbostm::Site site = cbostm::load_site(dir.write("site.yaml", kSite));
+  auto t = make_template(site.objects[0], "present", 0x5a5a5a5a12345ULL);
+  for (std::uint64_t k = 1; k < cbostm::search_shifts().size(); ++k)
+    t.shifted.push_back(make_template(site.objects[0], "present", 0x9e3779b97f4a7c15ULL * k).bits);
+  cbostm::write_template_file(dir / "t.yaml", t);
+  const auto back = cbostm::read_template_file(dir / "t.yaml");
+  ASSERT_EQ(back.shifted.size(), 8U);
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(back.shifted[i], t.shifted[i]) << i;
+
+  const std::string good = slurp(dir / "t.yaml");
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    s.replace(s.find(from), from.size(), to);
+    return dir.write("bad.yaml", s);
+  };
+  auto msg = error_of([&] { (void)cbostm::read_template_file(with("shift: [0, -1]", "shift: [0, 1]")); });
+  EXPECT_NE(msg.find("bad.yaml:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("shifted.shift: entry 2 must be [0, -1]"), std::string::npos) << msg;
+  // One entry cut off: the file is refused, not read with seven.
+  const std::size_t last = good.rfind("  - shift:");
+  msg = error_of([&] { (void)cbostm::read_template_file(dir.write("short.yaml", good.substr(0, last))); });
+  EXPECT_NE(msg.find("short.yaml:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("shifted: expected the 8 shifts"), std::string::npos) << msg;
+  t.shifted.pop_back();
+  EXPECT_THROW(cbostm::write_template_file(dir / "seven.yaml", t), cbostm::Error);
 }
 
 TEST(Templates, AnotherGridOrAreaIsRefusedNotCompared) {

@@ -136,7 +136,7 @@ void run(const EvalOptions& o) {
     if (m.scoring_choice() && !o.json) fmt::print("{}: score auto: {}\n", obj.id, m.scoring_choice()->summary());
     if (m.threshold_outlier()) fmt::print(stderr, "cboscan: warning: {}\n", *m.threshold_outlier());
     if (m.auto_threshold_unavailable())
-      fmt::print(stderr, "cboscan: warning: {}: reject_below auto needs two templates of one label; no rejection\n", obj.id);
+      fmt::print(stderr, "cboscan: warning: {}: reject_below auto needs two templates of a label; no rejection there\n", obj.id);
   }
   for (const auto& item : test)
     if (by_object[item.object_id].empty())

@@ -12,6 +12,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 
@@ -81,7 +82,10 @@ void run(const RecordOptions& o) {
                t.bits.count(), t.bits.size(), t.points, file.string());
   }
   // While the robot is still there: say so when one template alone now sets the `auto` threshold.
-  if (object.reject_below.kind == cbostm::RejectRule::Kind::automatic) {
+  const auto& rule = object.reject_below;
+  if (rule.kind == cbostm::RejectRule::Kind::automatic ||
+      std::any_of(rule.per_label.begin(), rule.per_label.end(),
+                  [](const auto& p) { return p.kind == cbostm::RejectRule::Kind::automatic; })) {
     cbostm::TemplateStore now_stored(store.dir(), cbostm::TemplateStore::OnBadFile::skip);
     now_stored.refresh(site);
     const cbostm::ObjectMatcher matcher(object, now_stored.for_object(object.id));

@@ -1,0 +1,126 @@
+// `reject_below` per label: a best match of a listed label is judged against that label's own
+// threshold. A closed window is one tight shape; an open one is either sash at any angle, more set-ups
+// than anyone records, so a frame unlike every closed template is open even when no open template
+// is like it either.
+#include <cbostm/classifier.hpp>
+#include <cbostm/dataset.hpp>
+#include <cbostm/io.hpp>
+#include <cbostm/site.hpp>
+#include <cbostm/synth/dataset.hpp>
+
+#include <gtest/gtest.h>
+
+#include "temp_dir.hpp"
+#include "template_fixtures.hpp"
+
+#include <initializer_list>
+
+namespace {
+
+cbostm::ObjectSpec window_like() {
+  cbostm::ObjectSpec o;
+  o.id = "window";
+  o.model = "window";
+  o.grid = {7, 5, 10};
+  o.labels = {"open", "closed"};
+  o.on_reject = "open";
+  o.scoring = cbostm::Scoring::agreement;
+  return o;
+}
+
+cbostm::Template with_bits(const std::string& label, std::initializer_list<std::size_t> set) {
+  return cbostm::test::template_with_bits("window", label, set);
+}
+
+cbostm::Signature bits(std::initializer_list<std::size_t> set) {
+  cbostm::Signature s(350);
+  for (std::size_t i : set) s.set(i);
+  return s;
+}
+
+TEST(RejectPerLabel, OnlyTheListedLabelIsJudgedAgainstItsOwnThreshold) {
+  cbostm::ObjectSpec o = window_like();
+  o.reject_below.per_label.push_back({"closed", cbostm::RejectRule::Kind::fixed, 0.99});
+  const std::vector<cbostm::Template> ts = {with_bits("closed", {0, 1, 2, 3}), with_bits("open", {100, 101, 102, 103})};
+  const cbostm::ObjectMatcher m(o, {&ts[0], &ts[1]});
+  ASSERT_EQ(m.thresholds(), (cbostm::LabelThresholds{0.0, 0.99}));
+
+  const auto closed = m.classify(bits({0, 1, 2, 3}), 100);
+  EXPECT_EQ(closed.label, "closed");
+  EXPECT_FALSE(closed.rejected);
+  // Four cells off the closed template (score 346/350 < 0.99), nearer it than the open one: open.
+  const auto ajar = m.classify(bits({0, 1, 2, 3, 10, 11, 12, 13}), 100);
+  EXPECT_EQ(ajar.best_match, "closed");
+  EXPECT_TRUE(ajar.rejected);
+  EXPECT_EQ(ajar.label, "open");
+  EXPECT_DOUBLE_EQ(ajar.threshold, 0.99);
+  // The open label is not listed: however far from its template, never rejected.
+  const auto wide = m.classify(bits({100, 101, 102, 103, 200, 201, 202, 203, 204, 205}), 100);
+  EXPECT_EQ(wide.best_match, "open");
+  EXPECT_FALSE(wide.rejected);
+  EXPECT_DOUBLE_EQ(wide.threshold, 0.0);
+}
+
+TEST(RejectPerLabel, AutoComesFromTheLabelsOwnTemplates) {
+  cbostm::ObjectSpec o = window_like();
+  // Closed templates agree to a cell; the open ones are far apart, which an object-wide threshold
+  // would take as the spread to allow.
+  const std::vector<cbostm::Template> ts = {with_bits("closed", {0, 1, 2}), with_bits("closed", {0, 1, 2, 3}),
+                                            with_bits("closed", {0, 1, 2, 4}), with_bits("open", {100, 101, 102}),
+                                            with_bits("open", {200, 201, 202, 203, 204, 205, 206, 207, 208, 209})};
+  const auto p = cbostm::test::pointers(ts);
+  o.reject_below.kind = cbostm::RejectRule::Kind::automatic;
+  const double object_wide = cbostm::ObjectMatcher(o, p).thresholds()[1];
+  o.reject_below.kind = cbostm::RejectRule::Kind::never;
+  o.reject_below.per_label.push_back({"closed", cbostm::RejectRule::Kind::automatic, 0.0});
+  const cbostm::ObjectMatcher m(o, p);
+  EXPECT_GT(m.thresholds()[1], object_wide);
+  EXPECT_DOUBLE_EQ(m.thresholds()[0], 0.0);
+  EXPECT_FALSE(m.auto_threshold_unavailable());
+  // A closed label with a single template has no leave-one-out: nothing of it is rejected, and it says so.
+  const cbostm::ObjectMatcher lone(o, {&ts[0], &ts[3], &ts[4]});
+  EXPECT_TRUE(lone.auto_threshold_unavailable());
+  EXPECT_DOUBLE_EQ(lone.thresholds()[1], 0.0);
+}
+
+// Rendered 640x480 frames of the simulated window (seed 1): the train split opens a sash 60-90 deg
+// only, the test split from 25 deg, so the sash open 25-60 deg is like no template.
+TEST(RejectPerLabel, RenderedWindowOpenLikeNoTemplateIsReadOpen) {
+  const cbostm::test::TempDir dir;
+  cbostm::synth::DatasetOptions d;
+  d.out = dir.path() / "w";
+  d.seed = 1;
+  d.train = 10;
+  d.test = 10;
+  d.scenes = {"window"};
+  (void)cbostm::synth::write_dataset(d);
+  const cbostm::Site site = cbostm::load_site(d.out / "site.yaml");
+  const cbostm::ObjectSpec& window = site.object("window_201");
+  ASSERT_EQ(window.reject_below.per_label.size(), 1U);  // what synth writes: { closed: auto }, on_reject: open
+  EXPECT_EQ(window.on_reject, "open");
+  const std::vector<cbostm::Template> ts = cbostm::test::record_split(d.out, site, window);
+  const auto p = cbostm::test::pointers(ts);
+  const cbostm::ObjectMatcher per_label(window, p);
+  cbostm::ObjectSpec never = window;
+  never.reject_below = {};
+  const cbostm::ObjectMatcher best_match(never, p);
+  int open_right = 0, open_right_before = 0, closed_right = 0, closed = 0, open = 0;
+  for (const auto& f : cbostm::list_split(d.out, "test", site)) {
+    const cbostm::Frame frame = cbostm::read_frame(f.file);
+    const std::string label = per_label.classify(frame, frame.W_T_S).label;
+    if (f.label == "closed") {
+      ++closed;
+      closed_right += label == "closed";
+    } else {
+      ++open;
+      open_right += label == "open";
+      open_right_before += best_match.classify(frame, frame.W_T_S).label == "open";
+    }
+  }
+  ASSERT_EQ(closed, 10);
+  ASSERT_EQ(open, 10);
+  EXPECT_GT(open_right, open_right_before);  // measured: 10 against 5
+  EXPECT_GE(closed_right, 9);                // measured: 10
+}
+
+}  // namespace
