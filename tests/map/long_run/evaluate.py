@@ -5,8 +5,9 @@ The oracle runs the detector's rules (docs/patrol.md) on the TRUE labels of each
 object (the truth sidecars), so its alert episodes are exactly the injected changes a perfect
 classifier would have to report: a change is only seen when it lasts for `confirm` visits. Each
 oracle episode must match exactly one alert in the map (same object and kind, raised while the
-episode lasts) that is cleared iff the episode ends; alerts in the map that match no episode are
-false alarms.
+episode lasts) that is cleared once, when or after the episode ends (open at the end if the episode
+is); an episode with two alerts was cleared early by misreads and raised again; alerts in the map
+that match no episode are false alarms.
 Usage: evaluate.py SITE.yaml STREAM_DIR MAP.db [UTC_OFFSET_MINUTES]
 """
 import glob
@@ -96,18 +97,23 @@ for stamp, obj_id, label in visits:
 con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
 alerts = con.execute("SELECT id, object_id, kind, raised, cleared FROM alerts ORDER BY raised").fetchall()
 used = set()
-matched = cleared_ok = exact = 0
-missed = []
+matched = once = cleared_ok = exact = 0
+missed, twice = [], []
 for obj_id, kind, first, raised, cleared in episodes:
     end = cleared if cleared is not None else float("inf")
     cands = [a for a in alerts if a[0] not in used and a[1] == obj_id and a[2] == kind and first <= a[3] <= end]
     if not cands:
         missed.append((obj_id, kind, raised, cleared))
         continue
-    a = cands[0]
-    used.add(a[0])
+    used.update(c[0] for c in cands)
     matched += 1
-    if (a[4] is None) == (cleared is None):
+    if len(cands) > 1:  # cleared early by misreads and raised again: a fragmented episode
+        twice.append((obj_id, kind, raised, cleared, [c[0] for c in cands]))
+        continue
+    a = cands[0]
+    once += 1
+    # Cleared once, and not before the episode ended; or open at the end with it.
+    if (a[4] is None and cleared is None) or (a[4] is not None and cleared is not None and a[4] >= cleared - 1e-3):
         cleared_ok += 1
     if abs(a[3] - raised) < 1e-3 and ((a[4] is None and cleared is None) or (a[4] is not None and cleared is not None and abs(a[4] - cleared) < 1e-3)):
         exact += 1
@@ -119,10 +125,14 @@ frames, skipped, obs = con.execute(
 print(f"stream: {len(visits)} frames, {len(changes)} injected state changes")
 print(f"map: {frames} frames processed, {skipped} skipped, {obs} observations, {len(alerts)} alerts")
 print(f"oracle alert episodes (true labels, confirm rule): {len(episodes)}")
-print(f"  alerted once: {matched}, of which cleared as the oracle: {cleared_ok}, same raise and clear times: {exact}")
+print(f"  alerted: {matched}, of which exactly once: {once}, and cleared once, not before the episode ended: "
+      f"{cleared_ok}, at the very same raise and clear times: {exact}")
 print(f"  missed: {len(missed)}")
 for m in missed:
     print(f"    {m}")
+print(f"  alerted more than once (cleared early by misreads, raised again): {len(twice)}")
+for t in twice:
+    print(f"    {t[:4]} alerts {t[4]}")
 print(f"false alarms (map alerts matching no episode): {len(false_alarms)}")
 for a in false_alarms:
     print(f"    #{a[0]} {a[1]} {a[2]} raised {a[3]:.0f} cleared {a[4]}")
