@@ -310,11 +310,15 @@ Classification classify_shifted(const std::vector<ShiftedSignature>& candidates,
   return classify_shifted(candidates, points, object, templates, same_threshold(object, reject_threshold), weights);
 }
 
-Classification classify_shifted(const std::vector<ShiftedSignature>& candidates, std::size_t points,
-                                const ObjectSpec& object, const std::vector<const Template*>& templates,
-                                const LabelThresholds& thresholds, const VoxelWeights* weights) {
+namespace {
+
+// classify_shifted with how the templates were matched among themselves (self_match) given, so
+// that ObjectMatcher works it out once per load rather than per frame.
+Classification classify_shifted_as(const std::vector<ShiftedSignature>& candidates, std::size_t points,
+                                   const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                   const LabelThresholds& thresholds, const VoxelWeights* weights,
+                                   bool thresholds_shifted, double per_half_cell) {
   if (candidates.empty()) throw Error(fmt::format("object '{}': no signatures to classify", object.id));
-  const double per_half_cell = shift_penalty(object, templates);
   Classification c;
   c.points = points;
   const std::size_t k = rank_labels(c, candidates.front().signature.size(), object, templates, thresholds,
@@ -331,7 +335,7 @@ Classification classify_shifted(const std::vector<ShiftedSignature>& candidates,
                                     });
   c.signature = candidates[k].signature;
   c.shift = candidates[k].shift;
-  if (matched_shifted(object, templates)) {
+  if (thresholds_shifted) {
     // The templates were matched among themselves shifted too, so the threshold is of such scores.
     c.rejected = c.score < c.threshold;
   } else {
@@ -352,6 +356,16 @@ Classification classify_shifted(const std::vector<ShiftedSignature>& candidates,
   return c;
 }
 
+}  // namespace
+
+Classification classify_shifted(const std::vector<ShiftedSignature>& candidates, std::size_t points,
+                                const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                const LabelThresholds& thresholds, const VoxelWeights* weights) {
+  const SelfMatch how = self_match(object, templates);
+  return classify_shifted_as(candidates, points, object, templates, thresholds, weights, how.shifted,
+                             how.per_half_cell);
+}
+
 ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Template*> templates)
     : object_(object), templates_(std::move(templates)) {
   if (object_.scoring == Scoring::automatic) {
@@ -362,6 +376,8 @@ ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Templat
   const VoxelWeights* w = weights_.empty() ? nullptr : &weights_;
   const RejectRule& rule = object_.reject_below;
   const SelfMatch how = self_match(object_, templates_);
+  thresholds_shifted_ = how.shifted;
+  shift_penalty_ = how.per_half_cell;
   thresholds_.assign(object_.labels.size(), 0.0);
   if (rule.kind == RejectRule::Kind::fixed) thresholds_.assign(object_.labels.size(), rule.threshold);
   if (rule.kind == RejectRule::Kind::automatic) {
@@ -398,8 +414,8 @@ Classification ObjectMatcher::classify(const Signature& signature, std::size_t p
 
 Classification ObjectMatcher::classify(const HalfCellOccupancy& half) const {
   const AreaOccupancy zero = shifted_occupancy(half, Eigen::Vector3i::Zero());
-  return classify_shifted(shifted_signatures(half, object_.min_points), zero.points_in_area, object_, templates_,
-                          thresholds_, weights_.empty() ? nullptr : &weights_);
+  return classify_shifted_as(shifted_signatures(half, object_.min_points), zero.points_in_area, object_, templates_,
+                             thresholds_, weights_.empty() ? nullptr : &weights_, thresholds_shifted_, shift_penalty_);
 }
 
 Classification ObjectMatcher::classify(const Frame& frame, const Eigen::Isometry3d& W_T_S) const {

@@ -141,6 +141,8 @@ class ObjectMatcher {
   std::vector<const Template*> templates_;
   VoxelWeights weights_;
   LabelThresholds thresholds_;
+  bool thresholds_shifted_ = false;  // worked out from shifted template matches (every template has its reads)
+  double shift_penalty_ = 0.0;       // per half cell, in the score's units
   bool auto_unavailable_ = false;
   std::optional<std::string> threshold_outlier_;
 };

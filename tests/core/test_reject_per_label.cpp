@@ -6,7 +6,6 @@
 #include <cbostm/dataset.hpp>
 #include <cbostm/io.hpp>
 #include <cbostm/site.hpp>
-#include <cbostm/synth/dataset.hpp>
 
 #include <gtest/gtest.h>
 
@@ -87,25 +86,20 @@ TEST(RejectPerLabel, AutoComesFromTheLabelsOwnTemplates) {
 // only, the test split from 25 deg, so the sash open 25-60 deg is like no template.
 TEST(RejectPerLabel, RenderedWindowOpenLikeNoTemplateIsReadOpen) {
   const cbostm::test::TempDir dir;
-  cbostm::synth::DatasetOptions d;
-  d.out = dir.path() / "w";
-  d.seed = 1;
-  d.train = 10;
-  d.test = 10;
-  d.scenes = {"window"};
-  (void)cbostm::synth::write_dataset(d);
-  const cbostm::Site site = cbostm::load_site(d.out / "site.yaml");
+  const auto out = dir.path() / "w";
+  cbostm::test::write_window_dataset(out, 1, 10, 10);
+  const cbostm::Site site = cbostm::load_site(out / "site.yaml");
   const cbostm::ObjectSpec& window = site.object("window_201");
   ASSERT_EQ(window.reject_below.per_label.size(), 1U);  // what synth writes: { closed: auto }, on_reject: open
   EXPECT_EQ(window.on_reject, "open");
-  const std::vector<cbostm::Template> ts = cbostm::test::record_split(d.out, site, window);
+  const std::vector<cbostm::Template> ts = cbostm::test::record_split(out, site, window);
   const auto p = cbostm::test::pointers(ts);
   const cbostm::ObjectMatcher per_label(window, p);
   cbostm::ObjectSpec never = window;
   never.reject_below = {};
   const cbostm::ObjectMatcher best_match(never, p);
   int open_right = 0, open_right_before = 0, closed_right = 0, closed = 0, open = 0;
-  for (const auto& f : cbostm::list_split(d.out, "test", site)) {
+  for (const auto& f : cbostm::list_split(out, "test", site)) {
     const cbostm::Frame frame = cbostm::read_frame(f.file);
     const std::string label = per_label.classify(frame, frame.W_T_S).label;
     if (f.label == "closed") {

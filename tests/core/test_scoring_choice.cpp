@@ -7,7 +7,6 @@
 #include <cbostm/recorder.hpp>
 #include <cbostm/scoring_choice.hpp>
 #include <cbostm/site.hpp>
-#include <cbostm/synth/dataset.hpp>
 
 #include <gtest/gtest.h>
 
@@ -102,18 +101,13 @@ TEST(ScoringChoice, MatcherResolvesAutoAndKeepsANamedScore) {
 // Rendered 640x480 frames of the simulated window (seed 2: 10 training, 10 test frames per label).
 TEST(ScoringChoice, RenderedWindowsGetTheScoreThatReadsThemBetter) {
   const cbostm::test::TempDir dir;
-  cbostm::synth::DatasetOptions d;
-  d.out = dir.path() / "w";
-  d.seed = 2;
-  d.train = 10;
-  d.test = 10;
-  d.scenes = {"window"};
-  (void)cbostm::synth::write_dataset(d);
-  const cbostm::Site site = cbostm::load_site(d.out / "site.yaml");
+  const auto out = dir.path() / "w";
+  cbostm::test::write_window_dataset(out, 2, 10, 10);
+  const cbostm::Site site = cbostm::load_site(out / "site.yaml");
   // The score alone: without the closed label's own reject threshold the site gives it.
   cbostm::ObjectSpec window = site.object("window_201");
   window.reject_below = {};
-  const std::vector<cbostm::Template> ts = cbostm::test::record_split(d.out, site, window);
+  const std::vector<cbostm::Template> ts = cbostm::test::record_split(out, site, window);
   const cbostm::ObjectMatcher chosen(window, pointers(ts));
   ASSERT_TRUE(chosen.scoring_choice().has_value());
   EXPECT_EQ(chosen.object().scoring, cbostm::Scoring::jaccard) << chosen.scoring_choice()->summary();
@@ -121,7 +115,7 @@ TEST(ScoringChoice, RenderedWindowsGetTheScoreThatReadsThemBetter) {
   seed_score.scoring = cbostm::Scoring::agreement;
   const cbostm::ObjectMatcher agreement(seed_score, pointers(ts));
   int right_auto = 0, right_agreement = 0, frames = 0;
-  for (const auto& f : cbostm::list_split(d.out, "test", site)) {
+  for (const auto& f : cbostm::list_split(out, "test", site)) {
     const cbostm::Frame frame = cbostm::read_frame(f.file);
     right_auto += chosen.classify(frame, frame.W_T_S).label == f.label;
     right_agreement += agreement.classify(frame, frame.W_T_S).label == f.label;

@@ -3,6 +3,7 @@
 #include <cbostm/dataset.hpp>
 #include <cbostm/io.hpp>
 #include <cbostm/recorder.hpp>
+#include <cbostm/synth/dataset.hpp>
 
 namespace cbostm::test {
 
@@ -20,6 +21,16 @@ std::vector<const Template*> pointers(const std::vector<Template>& templates) {
   std::vector<const Template*> p;
   for (const auto& t : templates) p.push_back(&t);
   return p;
+}
+
+void write_window_dataset(const std::filesystem::path& out, std::uint64_t seed, int train, int test) {
+  synth::DatasetOptions d;
+  d.out = out;
+  d.seed = seed;
+  d.train = train;
+  d.test = test;
+  d.scenes = {"window"};
+  (void)synth::write_dataset(d);
 }
 
 std::vector<Template> record_split(const std::filesystem::path& dataset, const Site& site, const ObjectSpec& object,

@@ -5,6 +5,7 @@
 #include <cbostm/template_store.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <string>
@@ -17,6 +18,10 @@ namespace cbostm::test {
                                           std::initializer_list<std::size_t> set);
 
 [[nodiscard]] std::vector<const Template*> pointers(const std::vector<Template>& templates);
+
+// A dataset of the simulated window alone (`cboscan synth --scenes window`), `train` and `test`
+// 640x480 frames per label, written under `out`.
+void write_window_dataset(const std::filesystem::path& out, std::uint64_t seed, int train, int test);
 
 // One template per frame of `object` in the dataset's `split` (train/ or test/), with the frame's
 // own W_T_S, shifted reads included where the object searches shifts.
