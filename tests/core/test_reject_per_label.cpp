@@ -80,6 +80,19 @@ TEST(RejectPerLabel, AutoComesFromTheLabelsOwnTemplates) {
   const cbostm::ObjectMatcher lone(o, {&ts[0], &ts[3], &ts[4]});
   EXPECT_TRUE(lone.auto_threshold_unavailable());
   EXPECT_DOUBLE_EQ(lone.thresholds()[1], 0.0);
+  EXPECT_FALSE(m.threshold_outlier().has_value());
+
+  // One closed template recorded with something in the way: named, as the object-wide rule names it.
+  std::vector<cbostm::Template> with_box = ts;
+  for (std::size_t i = 0; i < 3; ++i) with_box.push_back(with_bits("closed", {0, 1, 2, 5}));
+  cbostm::Template box = with_bits("closed", {0, 1, 2});
+  for (std::size_t i = 300; i < 325; ++i) box.bits.set(i);  // 25 cells of something in front
+  with_box.push_back(box);
+  with_box.back().file = "templates/window/closed__boxed.yaml";
+  const cbostm::ObjectMatcher boxed(o, cbostm::test::pointers(with_box));
+  ASSERT_TRUE(boxed.threshold_outlier().has_value());
+  EXPECT_NE(boxed.threshold_outlier()->find("closed__boxed.yaml"), std::string::npos) << *boxed.threshold_outlier();
+  EXPECT_LT(boxed.thresholds()[1], m.thresholds()[1]);
 }
 
 // Rendered 640x480 frames of the simulated window (seed 1): the train split opens a sash 60-90 deg
