@@ -133,20 +133,16 @@ bool matched_shifted(const ObjectSpec& object, const std::vector<const Template*
          std::all_of(templates.begin(), templates.end(), [&](const Template* t) { return t->shifted.size() == n; });
 }
 
-// What a template's score loses per half cell of shift, in the score's units.
-double shift_penalty(const ObjectSpec& object, const std::vector<const Template*>& templates) {
-  return kShiftPenaltyVoxels * one_voxel_of_score(object, templates);
-}
-
 // How the templates of an object are matched among themselves, from all of them.
 struct SelfMatch {
   bool shifted = false;
-  double per_half_cell = 0.0;
+  double per_half_cell = 0.0;  // the shift penalty, in the score's units
   double one_cell = 0.0;
 };
 
 SelfMatch self_match(const ObjectSpec& object, const std::vector<const Template*>& templates) {
-  return {matched_shifted(object, templates), shift_penalty(object, templates), one_voxel_of_score(object, templates)};
+  const double one_cell = one_voxel_of_score(object, templates);
+  return {matched_shifted(object, templates), kShiftPenaltyVoxels * one_cell, one_cell};
 }
 
 // Template t against u, as a frame recorded as t would score against u.
@@ -378,16 +374,18 @@ ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Templat
   const SelfMatch how = self_match(object_, templates_);
   thresholds_shifted_ = how.shifted;
   shift_penalty_ = how.per_half_cell;
+  // One leave-one-out pass over `among` gives both an `auto` threshold and the warning about it.
+  const auto automatic = [&](const std::vector<const Template*>& among) {
+    const LeaveOneOut loo = same_label_leave_one_out(object_, among, w, how);
+    const auto t = threshold_below(loo);
+    if (!t) auto_unavailable_ = true;
+    if (auto warning = outlier_warning(loo, object_))
+      threshold_outlier_ = threshold_outlier_ ? *threshold_outlier_ + "; " + *warning : *warning;
+    return t.value_or(0.0);
+  };
   thresholds_.assign(object_.labels.size(), 0.0);
   if (rule.kind == RejectRule::Kind::fixed) thresholds_.assign(object_.labels.size(), rule.threshold);
-  if (rule.kind == RejectRule::Kind::automatic) {
-    // One leave-one-out pass gives both the threshold and the warning about it.
-    const LeaveOneOut loo = same_label_leave_one_out(object_, templates_, w, how);
-    const auto t = threshold_below(loo);
-    auto_unavailable_ = !t.has_value();
-    thresholds_.assign(object_.labels.size(), t.value_or(0.0));
-    threshold_outlier_ = outlier_warning(loo, object_);
-  }
+  if (rule.kind == RejectRule::Kind::automatic) thresholds_.assign(object_.labels.size(), automatic(templates_));
   for (const RejectRule::PerLabel& p : rule.per_label) {
     const auto l = static_cast<std::size_t>(std::find(object_.labels.begin(), object_.labels.end(), p.label) -
                                             object_.labels.begin());
@@ -399,12 +397,7 @@ ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Templat
     std::vector<const Template*> own;
     for (const Template* t : templates_)
       if (t->label == p.label) own.push_back(t);
-    const LeaveOneOut loo = same_label_leave_one_out(object_, own, w, how);
-    const auto t = threshold_below(loo);
-    if (!t) auto_unavailable_ = true;
-    thresholds_[l] = t.value_or(0.0);
-    if (auto warning = outlier_warning(loo, object_))
-      threshold_outlier_ = threshold_outlier_ ? *threshold_outlier_ + "; " + *warning : *warning;
+    thresholds_[l] = automatic(own);
   }
 }
 
