@@ -189,23 +189,30 @@ LeaveOneOut same_label_leave_one_out(const ObjectSpec& object, const std::vector
 }
 
 // The threshold below the leave-one-out scores (docs/method.md#rejection); nullopt without any.
-std::optional<double> threshold_below(const LeaveOneOut& loo) {
+// `sigma_cells`: the least spread allowed, in cells.
+std::optional<double> threshold_below(const LeaveOneOut& loo, double sigma_cells = 1.0) {
   if (loo.scores.empty()) return std::nullopt;
   const double lowest = *std::min_element(loo.scores.begin(), loo.scores.end());
-  return std::clamp(std::min(lowest - loo.one_cell, loo.median - 4.0 * loo.sigma), 0.0, 1.0);
+  const double sigma = std::max(loo.sigma, sigma_cells * loo.one_cell);
+  return std::clamp(std::min(lowest - loo.one_cell, loo.median - 4.0 * sigma), 0.0, 1.0);
 }
 
+// A label's own templates are fewer, and of a tight shape often near-identical (an empty bracket),
+// so they sample less of the noise a frame brings: its `auto` threshold allows two cells' spread.
+constexpr double kOwnLabelSigmaCells = 2.0;
+
 // The warning of auto_threshold_outlier, from scores already computed.
-std::optional<std::string> outlier_warning(const LeaveOneOut& loo, const ObjectSpec& object) {
+std::optional<std::string> outlier_warning(const LeaveOneOut& loo, const ObjectSpec& object, double sigma_cells = 1.0) {
   if (loo.scores.empty()) return std::nullopt;
   const auto lowest = static_cast<std::size_t>(std::min_element(loo.scores.begin(), loo.scores.end()) - loo.scores.begin());
-  if (loo.scores[lowest] >= loo.median - 10.0 * loo.sigma) return std::nullopt;
+  if (loo.scores[lowest] >= loo.median - 10.0 * std::max(loo.sigma, sigma_cells * loo.one_cell)) return std::nullopt;
   const Template& t = *loo.of[lowest];
   const std::string name = t.file.empty() ? (t.source.empty() ? t.label : t.source) : t.file.string();
   return fmt::format("{}: this '{}' template matches the other '{}' templates at {:.3f} at best (the median template: "
                      "{:.3f}), and so sets the auto reject threshold of {} to {:.3f}: if something was in the way or "
                      "the robot was badly localised, re-record it",
-                     name, t.label, t.label, loo.scores[lowest], loo.median, object.id, *threshold_below(loo));
+                     name, t.label, t.label, loo.scores[lowest], loo.median, object.id,
+                     *threshold_below(loo, sigma_cells));
 }
 
 }  // namespace
@@ -375,17 +382,17 @@ ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Templat
   thresholds_shifted_ = how.shifted;
   shift_penalty_ = how.per_half_cell;
   // One leave-one-out pass over `among` gives both an `auto` threshold and the warning about it.
-  const auto automatic = [&](const std::vector<const Template*>& among) {
+  const auto automatic = [&](const std::vector<const Template*>& among, double sigma_cells) {
     const LeaveOneOut loo = same_label_leave_one_out(object_, among, w, how);
-    const auto t = threshold_below(loo);
+    const auto t = threshold_below(loo, sigma_cells);
     if (!t) auto_unavailable_ = true;
-    if (auto warning = outlier_warning(loo, object_))
+    if (auto warning = outlier_warning(loo, object_, sigma_cells))
       threshold_outlier_ = threshold_outlier_ ? *threshold_outlier_ + "; " + *warning : *warning;
     return t.value_or(0.0);
   };
   thresholds_.assign(object_.labels.size(), 0.0);
   if (rule.kind == RejectRule::Kind::fixed) thresholds_.assign(object_.labels.size(), rule.threshold);
-  if (rule.kind == RejectRule::Kind::automatic) thresholds_.assign(object_.labels.size(), automatic(templates_));
+  if (rule.kind == RejectRule::Kind::automatic) thresholds_.assign(object_.labels.size(), automatic(templates_, 1.0));
   for (const RejectRule::PerLabel& p : rule.per_label) {
     const auto l = static_cast<std::size_t>(std::find(object_.labels.begin(), object_.labels.end(), p.label) -
                                             object_.labels.begin());
@@ -397,7 +404,7 @@ ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Templat
     std::vector<const Template*> own;
     for (const Template* t : templates_)
       if (t->label == p.label) own.push_back(t);
-    thresholds_[l] = automatic(own);
+    thresholds_[l] = automatic(own, kOwnLabelSigmaCells);
   }
 }
 

@@ -170,10 +170,22 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
       if (rb.size() == 0) r.fail(rb, "reject_below", "expected a map of labels -> number in [0, 1] or auto");
       for (const auto& kv : rb) {
         const std::string label = kv.first.Scalar();
+        if (label == kOtherLabels) {
+          if (o.has_label(label))
+            r.fail(kv.first, "reject_below",
+                   fmt::format("'{}' is both a label and the key for the labels not listed: rename the label",
+                               kOtherLabels));
+          const auto [kind, v] = parse_threshold(r, kv.second, "reject_below." + label);
+          o.reject_below.kind = kind;
+          o.reject_below.threshold = v;
+          continue;
+        }
         if (!o.has_label(label)) r.fail(kv.first, "reject_below", fmt::format("'{}' is not one of the labels", label));
         const auto [kind, v] = parse_threshold(r, kv.second, "reject_below." + label);
         o.reject_below.per_label.push_back({label, kind, v});
       }
+      if (o.reject_below.per_label.empty())
+        r.fail(rb, "reject_below", fmt::format("'{}' alone: write reject_below: auto (or a number) instead", kOtherLabels));
     } else {
       const auto [kind, v] = parse_threshold(r, rb, "reject_below");
       o.reject_below.kind = kind;

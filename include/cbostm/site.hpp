@@ -23,14 +23,19 @@ enum class Scoring {
 [[nodiscard]] const char* to_string(Scoring s);
 
 // Site file `reject_below`: when a best match counts as "none of the known shapes".
+// The key of a per-label `reject_below` map that stands for the labels not listed.
+inline constexpr const char* kOtherLabels = "others";
+
 struct RejectRule {
   enum class Kind { never, fixed, automatic };
-  Kind kind = Kind::never;  // for every label alike
+  Kind kind = Kind::never;  // for every label alike; with per_label, for the labels not listed
   double threshold = 0.0;   // for Kind::fixed, in [0, 1]
-  // `reject_below: {LABEL: number|auto, ...}` (then `kind` is never): a best match of a listed
-  // label is judged against that label's own threshold, `auto` from that label's templates alone; a
-  // label not listed is never rejected. For an object with one tight shape (a closed window) and
-  // one family of shapes too wide to record whole (a window open in any of its ways).
+  // `reject_below: {LABEL: number|auto, ..., others: number|auto}`: a best match of a listed label
+  // is judged against that label's own threshold, `auto` from that label's templates alone; the
+  // labels not listed against `others` (`auto`: from all the templates, as `reject_below: auto`),
+  // or never without it. For an object with one tight shape (a closed window, an empty extinguisher
+  // bracket) beside shapes that spread wider (a window open in any of its ways, an extinguisher
+  // seen from badly localised robots).
   struct PerLabel {
     std::string label;
     Kind kind = Kind::fixed;  // fixed or automatic

@@ -54,7 +54,10 @@ std::string site_yaml(const World& world) {
                      vec(o.area.rpy_deg, 3));
     y += fmt::format("    grid: [{}, {}, {}]\n", o.grid.nx, o.grid.ny, o.grid.nz);
     y += fmt::format("    labels: {}\n", list(o.labels));
-    if (o.model == Model::extinguisher) y += "    reject_below: auto\n    on_reject: obstructed\n";
+    // The empty bracket is one tight shape, held to its own threshold; the extinguisher spreads over
+    // the robots' localisation, so it takes the threshold of all the templates.
+    if (o.model == Model::extinguisher)
+      y += "    reject_below: { missing: auto, others: auto }\n    on_reject: obstructed\n";
     // A closed window is one tight shape; an open one any of many (either sash, any angle), too many
     // to record: a frame unlike the closed templates is open.
     if (o.model == Model::window) y += "    reject_below: { closed: auto }\n    on_reject: open\n";

@@ -95,6 +95,70 @@ TEST(RejectPerLabel, AutoComesFromTheLabelsOwnTemplates) {
   EXPECT_LT(boxed.thresholds()[1], m.thresholds()[1]);
 }
 
+cbostm::ObjectSpec extinguisher_like() {
+  cbostm::ObjectSpec o;
+  o.id = "ext";
+  o.model = "extinguisher";
+  o.grid = {7, 5, 10};
+  o.labels = {"present", "missing", "obstructed"};
+  o.on_reject = "obstructed";
+  o.scoring = cbostm::Scoring::agreement;
+  return o;
+}
+
+cbostm::Signature cells(std::size_t first, std::size_t count) {
+  cbostm::Signature s(350);
+  for (std::size_t i = first; i < first + count; ++i) s.set(i);
+  return s;
+}
+
+cbostm::Template ext_template(const std::string& label, const cbostm::Signature& bits) {
+  cbostm::Template t = cbostm::test::template_with_bits("ext", label, {});
+  t.bits = bits;
+  return t;
+}
+
+// The empty bracket is one shape (its templates alike to the cell); the extinguisher spreads over
+// the robots' localisation. `{ missing: auto, others: auto }` holds a best match of `missing` to
+// the bracket's own threshold and `present` to the object-wide one.
+TEST(RejectPerLabel, OthersTakeTheObjectWideThresholdAndTheTightLabelItsOwn) {
+  cbostm::ObjectSpec o = extinguisher_like();
+  std::vector<cbostm::Template> ts;
+  for (int i = 0; i < 5; ++i) ts.push_back(ext_template("missing", cells(0, 40)));  // the bare wall
+  // The extinguisher seen 0-20 cells aside: its templates match each other 10 cells off at worst.
+  for (std::size_t shift : {0U, 5U, 10U, 15U, 20U}) ts.push_back(ext_template("present", cells(100 + shift, 60)));
+  const auto p = cbostm::test::pointers(ts);
+  o.reject_below.kind = cbostm::RejectRule::Kind::automatic;
+  const cbostm::ObjectMatcher object_wide(o, p);
+  o.reject_below.per_label.push_back({"missing", cbostm::RejectRule::Kind::automatic, 0.0});
+  const cbostm::ObjectMatcher m(o, p);
+  const double wide = object_wide.thresholds()[0];
+  EXPECT_DOUBLE_EQ(m.thresholds()[0], wide);  // present: the object-wide threshold
+  EXPECT_DOUBLE_EQ(m.thresholds()[2], wide);  // as is every other label not listed
+  // missing: identical templates, so the median less four times the two cells' spread allowed.
+  EXPECT_NEAR(m.thresholds()[1], 1.0 - 8.0 / 350.0, 1e-9);
+  EXPECT_GT(m.thresholds()[1], wide + 0.02);
+
+  // The wall with something in front of it, 12 cells unlike the bare wall: object-wide that is
+  // within what the extinguisher's spread allows, and read missing; held to the wall's own
+  // threshold it is obstructed.
+  cbostm::Signature blocked = cells(0, 40);
+  for (std::size_t i = 200; i < 212; ++i) blocked.set(i);
+  EXPECT_EQ(object_wide.classify(blocked, 100).label, "missing");
+  const auto c = m.classify(blocked, 100);
+  EXPECT_EQ(c.best_match, "missing");
+  EXPECT_EQ(c.label, "obstructed");
+  // A bare wall with five cells of sensor noise is still missing: the two cells' spread leaves
+  // room for it (one cell's would put the threshold at 4 cells).
+  cbostm::Signature noisy = cells(0, 40);
+  for (std::size_t i = 300; i < 305; ++i) noisy.set(i);
+  EXPECT_EQ(m.classify(noisy, 100).label, "missing");
+  // The extinguisher 8 cells from its nearest template: present, as object-wide.
+  cbostm::Signature aside = cells(103, 60);
+  for (std::size_t i = 300; i < 304; ++i) aside.set(i);
+  EXPECT_EQ(m.classify(aside, 100).label, "present");
+}
+
 // Rendered 640x480 frames of the simulated window (seed 1): the train split opens a sash 60-90 deg
 // only, the test split from 25 deg, so the sash open 25-60 deg is like no template.
 TEST(RejectPerLabel, RenderedWindowOpenLikeNoTemplateIsReadOpen) {

@@ -150,6 +150,21 @@ TEST(Site, RejectBelowPerLabel) {
   EXPECT_EQ(rule.per_label[1].kind, cbostm::RejectRule::Kind::fixed);
   EXPECT_DOUBLE_EQ(rule.per_label[1].threshold, 0.8);
 
+  // `others`: the labels not listed, judged as `reject_below` alone would judge them.
+  const cbostm::Site with_others = cbostm::load_site(
+      dir.write("others.yaml", replaced(kValidSite, "reject_below: 0.9", "reject_below: { missing: auto, others: 0.7 }")));
+  const cbostm::RejectRule& others = with_others.object("ext_1").reject_below;
+  EXPECT_EQ(others.kind, cbostm::RejectRule::Kind::fixed);
+  EXPECT_DOUBLE_EQ(others.threshold, 0.7);
+  ASSERT_EQ(others.per_label.size(), 1U);
+  EXPECT_EQ(others.per_label[0].label, "missing");
+  // A label that is called `others` would be ambiguous.
+  const std::string named_others = replaced(replaced(kValidSite, "reject_below: 0.9", "reject_below: { others: auto }"),
+                                            "labels: [present, missing, obstructed]",
+                                            "labels: [present, others, obstructed]");
+  EXPECT_NE(load_error(named_others).find("'others' is both a label and the key"), std::string::npos)
+      << load_error(named_others);
+
   struct Case {
     std::string to, expect;
   };
@@ -159,6 +174,8 @@ TEST(Site, RejectBelowPerLabel) {
            {"reject_below: { present: [0.9] }", ":18: reject_below.present: expected a number in [0, 1] or auto"},
            {"reject_below: { obstructed: auto }", "'obstructed' is the on_reject label"},
            {"reject_below: {}", ":18: reject_below: expected a map of labels"},
+           {"reject_below: { others: auto }", ":18: reject_below: 'others' alone: write reject_below: auto"},
+           {"reject_below: { missing: auto, others: 2 }", ":18: reject_below.others: 2 is outside [0, 1]"},
        }) {
     const std::string msg = load_error(replaced(kValidSite, "reject_below: 0.9", c.to));
     EXPECT_NE(msg.find(c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << msg;
