@@ -177,6 +177,7 @@ struct DoorCase {
   PoseReference reference;
   Hinge hinge;
   std::vector<Eigen::Vector3f> crop;
+  std::vector<Eigen::Vector3f> crop_with_wall;  // with_wall_context: what cboscan hands the estimator
   double truth_deg = 30.0;
 
   DoorCase() {
@@ -201,29 +202,34 @@ struct DoorCase {
     req.state->W_T_O = turn * *req.state->W_T_O;
     const synth::SynthFrame f = synth::render_object_frame(world, req);
     crop = crop_to_area(f.frame.points, f.frame.W_T_S, door.area);  // the believed sensor pose
+    crop_with_wall = crop_to_area(f.frame.points, f.frame.W_T_S, with_wall_context(door.area));
   }
 };
 
-void run_door(benchmark::State& state, bool against_wall) {
+void run_door(benchmark::State& state, bool against_wall, bool wall_context = false) {
   static const DoorCase c;
   PoseOptions o;
   o.min_fitness = 0.25;
   o.hinge = HingeConstraint{c.hinge};
   o.hinge->angle_from_wall = against_wall;
   const PoseEstimator estimator(c.reference, o);
+  const std::vector<Eigen::Vector3f>& points = wall_context ? c.crop_with_wall : c.crop;
   PoseResult r;
   for (auto _ : state) {
-    r = estimator.estimate(c.crop);
+    r = estimator.estimate(points, std::nullopt, c.door.area);
     benchmark::DoNotOptimize(r);
   }
   state.counters["angle_err_deg"] = r.ok() ? std::abs(*r.pose->angle_deg - c.truth_deg) : -1.0;
-  state.counters["crop_points"] = static_cast<double>(c.crop.size());
+  state.counters["crop_points"] = static_cast<double>(points.size());
 }
 
 void BM_Ours_DoorOpening_AgainstHinge(benchmark::State& state) { run_door(state, false); }
 BENCHMARK(BM_Ours_DoorOpening_AgainstHinge)->Unit(benchmark::kMillisecond);
 void BM_Ours_DoorOpening_AgainstWall(benchmark::State& state) { run_door(state, true); }
 BENCHMARK(BM_Ours_DoorOpening_AgainstWall)->Unit(benchmark::kMillisecond);
+// As cboscan runs it: the crop reaches 0.5 m past the area, for the wall beside the door.
+void BM_Ours_DoorOpening_AgainstWallBeside(benchmark::State& state) { run_door(state, true, true); }
+BENCHMARK(BM_Ours_DoorOpening_AgainstWallBeside)->Unit(benchmark::kMillisecond);
 
 // pcl::GeneralizedIterativeClosestPoint is left out: on this input Debian's PCL 1.13 stops in an
 // assertion of KdTreeFLANN::nearestKSearch ("Invalid (NaN, Inf) point coordinates"), see docs/pose.md.

@@ -96,8 +96,9 @@ std::string ObjectPoser::attach(Classification& c, const ObjectSpec& object,
                         : "no reference recorded";
   const std::optional<Eigen::Vector3d> viewpoint =
       object.pose.viewpoint ? std::optional<Eigen::Vector3d>(W_T_S.translation()) : std::nullopt;
+  const AreaBox around = object.hinge ? with_wall_context(object.area) : object.area;
   const PoseResult r =
-      estimator_for(object, *chosen).estimate(crop_to_area(frame.points, W_T_S, object.area), viewpoint, object.area);
+      estimator_for(object, *chosen).estimate(crop_to_area(frame.points, W_T_S, around), viewpoint, object.area);
   if (!r.ok()) return r.reason;
   c.pose = r.pose;
   // A measured opening tells 6 deg ajar from 12 deg where cells of 20 cm cannot (docs/pose.md).

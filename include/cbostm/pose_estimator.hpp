@@ -93,7 +93,9 @@ class PoseEstimator {
   // (chair legs, a 2.5 cm backrest at 3 m), where noise puts points nearer the part's back side.
   // With options.hinge, angle_deg of the estimate is set (0 = the reference's pose).
   // `crop`: the area the points were cropped to. With a viewpoint and outward normals, poses are also
-  // ranked by how much of what they would show the camera inside the crop was not seen.
+  // ranked by how much of what they would show the camera inside the crop was not seen. With
+  // options.hinge the points may reach past it (with_wall_context): the wall is measured on all of
+  // them, the leaf is fitted to those inside `crop`.
   [[nodiscard]] PoseResult estimate(const std::vector<Eigen::Vector3f>& world_points,
                                     const std::optional<Eigen::Vector3d>& viewpoint = std::nullopt,
                                     const std::optional<AreaBox>& crop = std::nullopt) const;
@@ -104,6 +106,11 @@ class PoseEstimator {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// What to crop a hinged object's frame to for PoseEstimator::estimate: its area widened by 0.5 m
+// each way in x and y. The opening is measured against the wall beside the leaf, and the area holds
+// little more of it than the door's frame; pass the area itself as `crop`, the fit keeps to it.
+[[nodiscard]] AreaBox with_wall_context(const AreaBox& area);
 
 // One-off: builds a PoseEstimator and runs it (the lookup costs a few ms; reuse one for many frames).
 [[nodiscard]] PoseResult estimate_pose(const std::vector<Eigen::Vector3f>& world_points, const PoseReference& reference,

@@ -13,13 +13,17 @@ namespace cbostm::pose_detail {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kLineTolerance = 0.015;  // [m] a point within it of a plane lies on it (depth noise at ~3 m)
+// [m] a point within it of a plane lies on it: 2.5 sigma of the depth noise and quantisation seen
+// about the fitted planes at 3 m (1.5 cm, at 640x480 and 320x240 alike). A band of one sigma holds
+// one step of the quantised depth rather than the surface, and tilts the line along it (docs/pose.md).
+constexpr double kLineTolerance = 0.04;
 constexpr std::size_t kMinPlanePoints = 60;
 constexpr double kWallOffAxisDeg = 20.0;   // the wall runs along the closed leaf, give or take the localisation error
 constexpr double kReachMargin = 0.05;      // [m] beyond the leaf's reach: wall
 constexpr double kWallBand = 0.30;         // [m] wall points lie within this of the closed leaf's line
 constexpr double kHingeToLeafLine = 0.15;  // [m] the leaf's line passes this near the hinge
 constexpr int kRansacTries = 256;
+constexpr std::size_t kScoredPoints = 2000;  // each RANSAC line is counted on this many at most
 // Of the points in the leaf's region, the share its plane must hold: a seen leaf holds 50-100 %
 // (pose_eval); a person or a box in front of it leaves a line through something else.
 constexpr double kMinLeafShare = 0.35;
@@ -65,8 +69,9 @@ std::vector<Eigen::Vector2d> inliers_of(const Line& l, const std::vector<Eigen::
   return in;
 }
 
-// RANSAC over point pairs from a fixed-seed generator (the same input gives the same line), then two
-// least-squares refits on the inliers. `accept` rules out lines of the wrong direction or place.
+// RANSAC over point pairs from a fixed-seed generator (the same input gives the same line), each
+// line's inliers counted on an even subset, then two least-squares refits on all the inliers.
+// `accept` rules out lines of the wrong direction or place.
 template <typename Accept>
 std::optional<Line> robust_line(const std::vector<Eigen::Vector2d>& pts, Accept accept) {
   if (pts.size() < kMinPlanePoints) return std::nullopt;
@@ -77,6 +82,7 @@ std::optional<Line> robust_line(const std::vector<Eigen::Vector2d>& pts, Accept 
     state ^= state << 17;
     return static_cast<std::size_t>(state % pts.size());
   };
+  const std::size_t stride = std::max<std::size_t>(1, pts.size() / kScoredPoints);
   std::optional<Line> best;
   std::size_t best_count = 0;
   for (int t = 0; t < kRansacTries; ++t) {
@@ -87,13 +93,13 @@ std::optional<Line> robust_line(const std::vector<Eigen::Vector2d>& pts, Accept 
     const Line l{a, d.normalized()};
     if (!accept(l)) continue;
     std::size_t count = 0;
-    for (const auto& p : pts) count += l.distance(p) <= kLineTolerance;
+    for (std::size_t i = 0; i < pts.size(); i += stride) count += l.distance(pts[i]) <= kLineTolerance;
     if (count > best_count) {
       best_count = count;
       best = l;
     }
   }
-  if (!best || best_count < kMinPlanePoints) return std::nullopt;
+  if (!best || best_count * stride < kMinPlanePoints) return std::nullopt;
   Line l = *best;
   for (int i = 0; i < 2; ++i) {
     const auto in = inliers_of(l, pts);
@@ -148,6 +154,12 @@ WallMeasurement hinge_wall_angle(const std::vector<Eigen::Vector3d>& world_point
         polar > -10.0 && polar < 105.0)
       region.push_back(p.uv);
   }
+  const auto leaf_line =
+      robust_line(region, [&](const Line& l) { return l.distance(Eigen::Vector2d::Zero()) <= kHingeToLeafLine; });
+  // A believed pose a few centimetres off puts the leaf's far edge beyond its reach, among the wall
+  // points; a leaf opened less than the wall's 20 deg of leeway could then pass for the wall.
+  if (leaf_line)
+    std::erase_if(wall, [&](const Eigen::Vector2d& p) { return p.x() > 0.0 && leaf_line->distance(p) <= kLineTolerance; });
   const double max_off = std::sin(kWallOffAxisDeg * kDeg);
   const auto wall_line = robust_line(wall, [&](const Line& l) { return std::abs(l.dir.y()) <= max_off; });
   if (!wall_line) {
@@ -155,8 +167,6 @@ WallMeasurement hinge_wall_angle(const std::vector<Eigen::Vector3d>& world_point
                         wall.size(), kMinPlanePoints);
     return m;
   }
-  const auto leaf_line =
-      robust_line(region, [&](const Line& l) { return l.distance(Eigen::Vector2d::Zero()) <= kHingeToLeafLine; });
   if (!leaf_line) {
     m.why = fmt::format("the leaf is not seen as a plane through its hinge ({} points in its region)", region.size());
     m.leaf_hidden = region.size() >= kMinPlanePoints;

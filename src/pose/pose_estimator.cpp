@@ -229,6 +229,11 @@ struct PoseEstimator::Impl {
       r.equivalent = {pose.W_T_O};
       return r;
     };
+    if (options.hinge && crop) {
+      const Eigen::Isometry3d A_T_W = crop->W_T_A().inverse();
+      const Eigen::Vector3d half = crop->size / 2.0;
+      std::erase_if(pts, [&](const Eigen::Vector3d& p) { return ((A_T_W * p).cwiseAbs() - half).maxCoeff() > 0.0; });
+    }
     std::optional<pose_detail::SupportPlane> support;
     if (!options.hinge) support = pose_detail::find_support_plane(pts, diameter);
     // A floor that makes up much of the crop (the believed sensor pose tilts it in) would hold the
@@ -345,6 +350,14 @@ PoseResult PoseEstimator::estimate(const std::vector<Eigen::Vector3f>& world_poi
 }
 const PoseReference& PoseEstimator::reference() const { return impl_->reference; }
 const PoseOptions& PoseEstimator::options() const { return impl_->options; }
+
+AreaBox with_wall_context(const AreaBox& area) {
+  constexpr double kWallContext = 0.5;  // [m] each way
+  AreaBox wide = area;
+  wide.size.x() += 2.0 * kWallContext;
+  wide.size.y() += 2.0 * kWallContext;
+  return wide;
+}
 
 PoseResult estimate_pose(const std::vector<Eigen::Vector3f>& world_points, const PoseReference& reference,
                          const PoseOptions& options, const std::optional<Eigen::Vector3d>& viewpoint,

@@ -112,7 +112,8 @@ int main(int argc, char** argv) {
                  const std::optional<Hinge>& hinge, const Eigen::Isometry3d& W_T_O_closed) {
     const synth::SynthFrame f = test::render_state(world, object, state, frame_seed);
     const Eigen::Isometry3d W_T_S = believed ? f.frame.W_T_S : f.truth.sensor_pose;
-    const std::vector<Eigen::Vector3f> crop = crop_to_area(f.frame.points, W_T_S, object.area);
+    const std::vector<Eigen::Vector3f> crop =
+        crop_to_area(f.frame.points, W_T_S, hinge ? with_wall_context(object.area) : object.area);
     const auto t0 = std::chrono::steady_clock::now();
     const PoseResult r =
         estimator.estimate(crop, use_viewpoint && object.model == synth::Model::box

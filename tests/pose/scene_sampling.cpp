@@ -109,13 +109,15 @@ synth::ObjectState HingedDoor::opened(const synth::ObjectSetup& door, double ang
 }
 
 synth::SynthFrame render_state(const synth::World& world, const synth::ObjectSetup& object,
-                               const synth::ObjectState& state, std::uint64_t seed) {
+                               const synth::ObjectState& state, std::uint64_t seed,
+                               const synth::SensorModel& sensor) {
   synth::FrameRequest req;
   req.object = object.id;
   req.label = state.label;
   req.seed = seed;
   req.robot = world.robots[seed % world.robots.size()].name;
   req.state = state;
+  req.sensor = sensor;
   return synth::render_object_frame(world, req);
 }
 

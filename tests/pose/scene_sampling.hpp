@@ -37,6 +37,7 @@ struct HingedDoor {
 
 // One frame of `object` in `state`, the robot picked by the seed, as the simulator renders it.
 [[nodiscard]] synth::SynthFrame render_state(const synth::World& world, const synth::ObjectSetup& object,
-                                             const synth::ObjectState& state, std::uint64_t seed);
+                                             const synth::ObjectState& state, std::uint64_t seed,
+                                             const synth::SensorModel& sensor = {});
 
 }  // namespace cbostm::test

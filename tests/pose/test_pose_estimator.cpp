@@ -14,6 +14,7 @@
 #include <test_frames.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -292,6 +293,49 @@ TEST(HingeAngle, AgainstTheWallSurvivesTheBelievedSensorPose) {
   EXPECT_LT(wall_error[8], 1.0);    // median
   EXPECT_LT(wall_error[14], 3.0);   // all but the worst
   EXPECT_GT(hinge_error[8], 2.0 * wall_error[8]) << "the believed pose should hurt the fit against the hinge";
+}
+
+// A door ajar, at the 320x240 of the patrol run: a closed door and one 11 deg ajar are told apart
+// by the measured opening alone (the labels' edge is 11.25 deg). The area holds little more of the
+// wall than the door's frame; with_wall_context gives the wall beside it its length.
+TEST(HingeAngle, SmallOpeningsAreMeasuredAgainstTheWallBesideTheDoor) {
+  const synth::World world = synth::standard_world();
+  const synth::ObjectSetup& door = world.object("door_101");
+  const test::HingedDoor hinged = test::hinged_door(door);
+  PoseOptions options;
+  options.min_fitness = 0.25;
+  options.hinge = HingeConstraint{hinged.hinge};
+  const PoseEstimator estimator(hinged.reference, options);
+  synth::SensorModel sensor;
+  sensor.width = 320;
+  sensor.height = 240;
+
+  std::vector<double> context_error, area_error;
+  std::uint64_t seed = 9100;
+  for (double truth : {0.0, 0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 14.0, 16.0, 18.0, 20.0}) {
+    for (int k = 0; k < 3; ++k) {
+      const synth::ObjectState st = hinged.opened(door, truth);
+      const synth::SynthFrame f = test::render_state(world, door, st, seed++, sensor);
+      const Eigen::Isometry3d& W_T_S = f.frame.W_T_S;  // believed
+      const PoseResult c = estimator.estimate(crop_to_area(f.frame.points, W_T_S, with_wall_context(door.area)),
+                                              std::nullopt, door.area);
+      ASSERT_TRUE(c.ok()) << truth << " deg: " << c.reason;
+      EXPECT_TRUE(c.angle_from_wall) << truth << " deg: " << c.wall_reason;
+      context_error.push_back(std::abs(*c.pose->angle_deg - truth));
+      const PoseResult a = estimator.estimate(crop_to_area(f.frame.points, W_T_S, door.area), std::nullopt, door.area);
+      area_error.push_back(a.ok() ? std::abs(*a.pose->angle_deg - truth) : 90.0);
+    }
+  }
+  std::sort(context_error.begin(), context_error.end());
+  std::sort(area_error.begin(), area_error.end());
+  const std::size_t n = context_error.size();
+  // Measured: 0.97 / 2.16 deg with the wall beside the door, 1.22 / 5.34 deg within the area.
+  EXPECT_LT(context_error[n / 2], 1.25) << "median";
+  EXPECT_LT(context_error[n * 9 / 10], 3.0) << "90th percentile";
+  EXPECT_LT(context_error[n * 9 / 10], area_error[n * 9 / 10]) << "the wall beside the door should help";
+  std::printf("opening error, median / 90th percentile: %.2f / %.2f deg with the wall beside the door, "
+              "%.2f / %.2f deg within the area\n",
+              context_error[n / 2], context_error[n * 9 / 10], area_error[n / 2], area_error[n * 9 / 10]);
 }
 
 TEST(HingeAngle, WithoutTheWallInViewTheFitAgainstTheHingeIsKeptAndSaysWhy) {
