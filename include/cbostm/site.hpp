@@ -22,10 +22,10 @@ enum class Scoring {
 };
 [[nodiscard]] const char* to_string(Scoring s);
 
-// Site file `reject_below`: when a best match counts as "none of the known shapes".
 // The key of a per-label `reject_below` map that stands for the labels not listed.
 inline constexpr const char* kOtherLabels = "others";
 
+// Site file `reject_below`: when a best match counts as "none of the known shapes".
 struct RejectRule {
   enum class Kind { never, fixed, automatic };
   Kind kind = Kind::never;  // for every label alike; with per_label, for the labels not listed
