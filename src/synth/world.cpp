@@ -185,8 +185,11 @@ World standard_world(const std::vector<std::string>& models, int robots, std::ui
     o.id = "extinguisher_301";
     o.model = Model::extinguisher;
     o.W_T_F = north_wall(11.0);
-    o.area = area_in(o.W_T_F, {0.0, -0.25, 1.10}, {0.6, 0.6, 0.8});  // bracket, body, valve, and what stands in front
-    o.grid = {7, 5, 10};
+    // Bracket, body, valve, and what stands in front, down to a chair's seat (0.4 m): with the area
+    // from 0.7 m, only a chair's open back was in it, the extinguisher showing through, and it
+    // passed for `present` (docs/patrol.md).
+    o.area = area_in(o.W_T_F, {0.0, -0.25, 0.95}, {0.6, 0.6, 1.1});
+    o.grid = {7, 5, 14};
     o.labels = {"present", "missing", "obstructed"};
     o.stop = stop_facing(o.W_T_F, 0.0, -2.4, 0.0, 0.0);
     world.objects.push_back(o);
