@@ -27,6 +27,12 @@ constexpr std::size_t kScoredPoints = 2000;  // each RANSAC line is counted on t
 // Of the points in the leaf's region, the share its plane must hold: a seen leaf holds 50-100 %
 // (pose_eval); a person or a box in front of it leaves a line through something else.
 constexpr double kMinLeafShare = 0.35;
+// The leaf's direction is refitted on its points farther than this share of its reach from the
+// hinge. Seen from off-centre, the hinge-side jamb hides the leaf next to the hinge while it is
+// opened less than about 15 deg, and the pixels along that edge mix the jamb's depth with the
+// leaf's: fitted on them too, the leaf turned towards the wall by up to 0.9 deg (docs/pose.md).
+// Refitting only under 15 deg measured no better.
+constexpr double kNearHingeShare = 0.3;
 
 // A point in the hinge's terms: along the closed leaf, towards its swing side, and along the axis.
 struct Projected {
@@ -110,6 +116,20 @@ std::optional<Line> robust_line(const std::vector<Eigen::Vector2d>& pts, Accept 
   return l;
 }
 
+// `l` refitted on its inliers farther than `min_r` from the hinge (the origin); `l` itself when
+// they are too few or the refit is not accepted.
+template <typename Accept>
+Line away_from_hinge(const Line& l, const std::vector<Eigen::Vector2d>& pts, double min_r, Accept accept) {
+  Line r = l;
+  for (int i = 0; i < 2; ++i) {
+    std::vector<Eigen::Vector2d> in = inliers_of(r, pts);
+    std::erase_if(in, [&](const Eigen::Vector2d& p) { return p.norm() < min_r; });
+    if (in.size() < kMinPlanePoints) return l;
+    r = fit_line(in);
+  }
+  return accept(r) ? r : l;
+}
+
 }  // namespace
 
 std::optional<LeafGeometry> leaf_geometry(const std::vector<Eigen::Vector3d>& closed_leaf_world, const Hinge& hinge) {
@@ -154,8 +174,9 @@ WallMeasurement hinge_wall_angle(const std::vector<Eigen::Vector3d>& world_point
         polar > -10.0 && polar < 105.0)
       region.push_back(p.uv);
   }
-  const auto leaf_line =
-      robust_line(region, [&](const Line& l) { return l.distance(Eigen::Vector2d::Zero()) <= kHingeToLeafLine; });
+  const auto through_hinge = [&](const Line& l) { return l.distance(Eigen::Vector2d::Zero()) <= kHingeToLeafLine; };
+  std::optional<Line> leaf_line = robust_line(region, through_hinge);
+  if (leaf_line) leaf_line = away_from_hinge(*leaf_line, region, kNearHingeShare * leaf.reach, through_hinge);
   // A believed pose a few centimetres off puts the leaf's far edge beyond its reach, among the wall
   // points; a leaf opened less than the wall's 20 deg of leeway could then pass for the wall.
   if (leaf_line)

@@ -295,6 +295,14 @@ TEST(HingeAngle, AgainstTheWallSurvivesTheBelievedSensorPose) {
   EXPECT_GT(hinge_error[8], 2.0 * wall_error[8]) << "the believed pose should hurt the fit against the hinge";
 }
 
+// The hall's door measured as `cboscan` does: hinge-constrained, the opening against the wall.
+PoseEstimator against_the_wall(const test::HingedDoor& hinged) {
+  PoseOptions options;
+  options.min_fitness = 0.25;
+  options.hinge = HingeConstraint{hinged.hinge};
+  return PoseEstimator(hinged.reference, options);
+}
+
 // A door ajar, at the 320x240 of the patrol run: a closed door and one 11 deg ajar are told apart
 // by the measured opening alone (the labels' edge is 11.25 deg). The area holds little more of the
 // wall than the door's frame; with_wall_context gives the wall beside it its length.
@@ -302,10 +310,7 @@ TEST(HingeAngle, SmallOpeningsAreMeasuredAgainstTheWallBesideTheDoor) {
   const synth::World world = synth::standard_world();
   const synth::ObjectSetup& door = world.object("door_101");
   const test::HingedDoor hinged = test::hinged_door(door);
-  PoseOptions options;
-  options.min_fitness = 0.25;
-  options.hinge = HingeConstraint{hinged.hinge};
-  const PoseEstimator estimator(hinged.reference, options);
+  const PoseEstimator estimator = against_the_wall(hinged);
   synth::SensorModel sensor;
   sensor.width = 320;
   sensor.height = 240;
@@ -329,13 +334,51 @@ TEST(HingeAngle, SmallOpeningsAreMeasuredAgainstTheWallBesideTheDoor) {
   std::sort(context_error.begin(), context_error.end());
   std::sort(area_error.begin(), area_error.end());
   const std::size_t n = context_error.size();
-  // Measured: 0.97 / 2.16 deg with the wall beside the door, 1.22 / 5.34 deg within the area.
+  // Measured: 1.11 / 2.28 deg with the wall beside the door, 1.47 / 6.82 deg within the area (0.97 /
+  // 2.16 and 1.22 / 5.34 before the leaf was refitted away from its hinge, which at 320x240 leaves
+  // fewer points on it).
   EXPECT_LT(context_error[n / 2], 1.25) << "median";
   EXPECT_LT(context_error[n * 9 / 10], 3.0) << "90th percentile";
   EXPECT_LT(context_error[n * 9 / 10], area_error[n * 9 / 10]) << "the wall beside the door should help";
   std::printf("opening error, median / 90th percentile: %.2f / %.2f deg with the wall beside the door, "
               "%.2f / %.2f deg within the area\n",
               context_error[n / 2], context_error[n * 9 / 10], area_error[n / 2], area_error[n * 9 / 10]);
+}
+
+// A door opened a few degrees, seen from its off-centre stop at 640x480 through the TRUE sensor pose:
+// the hinge-side jamb hides the leaf next to the hinge and the pixels along that edge mix the jamb's
+// depth with the leaf's. Fitted on them too, the leaf was turned towards the wall; refitted away
+// from the hinge, it is not.
+TEST(HingeAngle, SmallOpeningsAreNotPulledTowardsTheWall) {
+  const synth::World world = synth::standard_world();
+  const synth::ObjectSetup& door = world.object("door_101");
+  const test::HingedDoor hinged = test::hinged_door(door);
+  const PoseEstimator estimator = against_the_wall(hinged);
+
+  std::vector<double> signed_error;
+  std::uint64_t seed = 9400;
+  for (double truth : {0.0, 0.5, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 11.5}) {
+    for (int k = 0; k < 2; ++k) {
+      const synth::ObjectState st = hinged.opened(door, truth);
+      const synth::SynthFrame f = test::render_state(world, door, st, seed++);
+      const Eigen::Isometry3d& W_T_S = f.truth.sensor_pose;
+      const PoseResult r = estimator.estimate(crop_to_area(f.frame.points, W_T_S, with_wall_context(door.area)),
+                                              std::nullopt, door.area);
+      ASSERT_TRUE(r.ok()) << truth << " deg: " << r.reason;
+      ASSERT_TRUE(r.angle_from_wall) << truth << " deg: " << r.wall_reason;
+      signed_error.push_back(*r.pose->angle_deg - truth);
+    }
+  }
+  std::vector<double> sorted = signed_error;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  // Measured: median +0.05 deg, all within -0.10..+0.14 (fitted on all its points: median -0.39,
+  // -0.64..-0.10).
+  EXPECT_LT(std::abs(median), 0.15) << "signed median";
+  EXPECT_GT(sorted.front(), -0.3) << "most negative";
+  EXPECT_LT(sorted.back(), 0.3) << "most positive";
+  std::printf("signed opening error under 12 deg: median %+.2f, %+.2f .. %+.2f deg\n", median, sorted.front(),
+              sorted.back());
 }
 
 TEST(HingeAngle, WithoutTheWallInViewTheFitAgainstTheHingeIsKeptAndSaysWhy) {
