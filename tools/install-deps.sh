@@ -7,6 +7,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libpcl-dev libyaml-cpp-dev libcli11-dev libfmt-dev libsqlite3-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-yaml  # the 100-hour run's scripts (tests/map/long_run, docs/patrol.md)
 )
 # --with-peers: libtorch for the PointNet peer (docs/peers.md), and an optimised BLAS, without
 # which libtorch falls back to the reference BLAS and trains several times slower.

@@ -1,18 +1,22 @@
 #!/bin/sh
 # The 100-hour patrol run of docs/patrol.md, end to end: simulate the stream (once), record the
 # templates (the doors' closed ones with the leaf model as reference), patrol, and score the run.
-# Usage: tests/map/long_run/run.sh OUT_DIR [CBOSCAN] [SEED]   (about 2 minutes on 2 cores; 160 MB in OUT_DIR)
-# SEED (default 7, the stream of docs/patrol.md; 8 is its second stream) is used when OUT_DIR/long is
-# simulated, i.e. on the first run into OUT_DIR.
+# Usage: tests/map/long_run/run.sh OUT_DIR [CBOSCAN] [SEED] [WIDTHxHEIGHT]
+# SEED (default 7, the stream of docs/patrol.md; 8 is its second stream) and the frame size (default
+# 640x480, the Astra's own: about 5 minutes on 2 cores, 2 GB in OUT_DIR; 320x240: about 2 minutes,
+# 160 MB) are used when OUT_DIR/long is simulated, i.e. on the first run into OUT_DIR.
 set -eu
 out=$1
 here=$(cd "$(dirname "$0")" && pwd)
 cboscan=${2:-$here/../../../build/tools/cboscan/cboscan}
 seed=${3:-7}
+size=${4:-640x480}
+width=${size%x*}
+height=${size#*x}
 mkdir -p "$out"
 cd "$out"
 [ -d long ] || "$cboscan" synth --patrol --out long --hours 100 --visit-seconds 720 --changes-per-hour 0.15 \
-  --train 10 --width 320 --height 240 --seed "$seed" > synth.log 2>&1
+  --train 10 --width "$width" --height "$height" --seed "$seed" > synth.log 2>&1
 rm -rf long/templates map.db map.db-wal map.db-shm
 python3 "$here/prepare_site.py" long/site.yaml long/site-patrol.yaml
 for d in long/templates-train/*/*; do
