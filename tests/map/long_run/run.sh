@@ -11,6 +11,10 @@ here=$(cd "$(dirname "$0")" && pwd)
 cboscan=${2:-$here/../../../build/tools/cboscan/cboscan}
 seed=${3:-7}
 size=${4:-640x480}
+case "$size" in
+  [0-9]*x[0-9]*) ;;
+  *) echo "run.sh: frame size '$size': expected WIDTHxHEIGHT, e.g. 640x480" >&2; exit 2 ;;
+esac
 width=${size%x*}
 height=${size#*x}
 mkdir -p "$out"
