@@ -75,6 +75,20 @@ std::vector<Eigen::Vector2d> inliers_of(const Line& l, const std::vector<Eigen::
   return in;
 }
 
+// `l` refitted twice by least squares to its inliers among `pts` that `use` keeps; nullopt when
+// fewer than kMinPlanePoints remain or `accept` rules the result out.
+template <typename Use, typename Accept>
+std::optional<Line> refitted(Line l, const std::vector<Eigen::Vector2d>& pts, Use use, Accept accept) {
+  for (int i = 0; i < 2; ++i) {
+    std::vector<Eigen::Vector2d> in = inliers_of(l, pts);
+    std::erase_if(in, [&](const Eigen::Vector2d& p) { return !use(p); });
+    if (in.size() < kMinPlanePoints) return std::nullopt;
+    l = fit_line(in);
+  }
+  if (!accept(l)) return std::nullopt;
+  return l;
+}
+
 // RANSAC over point pairs from a fixed-seed generator (the same input gives the same line), each
 // line's inliers counted on an even subset, then two least-squares refits on all the inliers.
 // `accept` rules out lines of the wrong direction or place.
@@ -106,28 +120,15 @@ std::optional<Line> robust_line(const std::vector<Eigen::Vector2d>& pts, Accept 
     }
   }
   if (!best || best_count * stride < kMinPlanePoints) return std::nullopt;
-  Line l = *best;
-  for (int i = 0; i < 2; ++i) {
-    const auto in = inliers_of(l, pts);
-    if (in.size() < kMinPlanePoints) return std::nullopt;
-    l = fit_line(in);
-  }
-  if (!accept(l)) return std::nullopt;
-  return l;
+  return refitted(*best, pts, [](const Eigen::Vector2d&) { return true; }, accept);
 }
 
 // `l` refitted on its inliers farther than `min_r` from the hinge (the origin); `l` itself when
 // they are too few or the refit is not accepted.
 template <typename Accept>
 Line away_from_hinge(const Line& l, const std::vector<Eigen::Vector2d>& pts, double min_r, Accept accept) {
-  Line r = l;
-  for (int i = 0; i < 2; ++i) {
-    std::vector<Eigen::Vector2d> in = inliers_of(r, pts);
-    std::erase_if(in, [&](const Eigen::Vector2d& p) { return p.norm() < min_r; });
-    if (in.size() < kMinPlanePoints) return l;
-    r = fit_line(in);
-  }
-  return accept(r) ? r : l;
+  const auto far = [&](const Eigen::Vector2d& p) { return p.norm() >= min_r; };
+  return refitted(l, pts, far, accept).value_or(l);
 }
 
 }  // namespace
