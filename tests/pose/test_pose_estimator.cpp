@@ -355,7 +355,7 @@ TEST(HingeAngle, SmallOpeningsAreNotPulledTowardsTheWall) {
   const test::HingedDoor hinged = test::hinged_door(door);
   const PoseEstimator estimator = against_the_wall(hinged);
 
-  std::vector<double> signed_error;
+  std::vector<double> sorted;  // signed errors
   std::uint64_t seed = 9400;
   for (double truth : {0.0, 0.5, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 10.0, 11.5}) {
     for (int k = 0; k < 2; ++k) {
@@ -366,10 +366,9 @@ TEST(HingeAngle, SmallOpeningsAreNotPulledTowardsTheWall) {
                                               std::nullopt, door.area);
       ASSERT_TRUE(r.ok()) << truth << " deg: " << r.reason;
       ASSERT_TRUE(r.angle_from_wall) << truth << " deg: " << r.wall_reason;
-      signed_error.push_back(*r.pose->angle_deg - truth);
+      sorted.push_back(*r.pose->angle_deg - truth);
     }
   }
-  std::vector<double> sorted = signed_error;
   std::sort(sorted.begin(), sorted.end());
   const double median = sorted[sorted.size() / 2];
   // Measured: median +0.05 deg, all within -0.10..+0.14 (fitted on all its points: median -0.39,

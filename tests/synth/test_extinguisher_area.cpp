@@ -57,6 +57,11 @@ Frames render_frames(const World& world) {
 struct Score {
   int chairs_obstructed = 0;
   int genuine_right = 0;
+  Score& operator+=(const Score& o) {
+    chairs_obstructed += o.chairs_obstructed;
+    genuine_right += o.genuine_right;
+    return *this;
+  }
 };
 
 // Records the train frames under `object` (as `cboscan record` would) and classifies the test frames.
@@ -91,17 +96,13 @@ TEST(SynthExtinguisherArea, AChairInFrontIsReadObstructed) {
     ASSERT_LE(object.area.center.z() - object.area.size.z() / 2.0, 0.4 + 1e-9) << "the area reaches a seat's height";
 
     const Frames frames = render_frames(world);
-    const Score n = classify_with(object, frames);
+    now += classify_with(object, frames);
     // The same object with the area from 0.7 m, as before.
     ObjectSpec above_the_seat = object;
     above_the_seat.area.center.z() = 1.10;
     above_the_seat.area.size.z() = 0.8;
     above_the_seat.grid.nz = 10;
-    const Score b = classify_with(above_the_seat, frames);
-    now.chairs_obstructed += n.chairs_obstructed;
-    now.genuine_right += n.genuine_right;
-    before.chairs_obstructed += b.chairs_obstructed;
-    before.genuine_right += b.genuine_right;
+    before += classify_with(above_the_seat, frames);
   }
   // Measured: chairs 42 of 45 read obstructed (16 of 45 with the area from 0.7 m); present or
   // missing frames 53 of 54 right either way.
