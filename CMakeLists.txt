@@ -10,7 +10,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(BUILD_SHARED_LIBS "Build libcbostm as a shared library (keeps PCL a private dependency)" ON)
+option(BUILD_SHARED_LIBS "Build cbostm's components as shared libraries (keeps PCL, yaml-cpp, SQLite private)" ON)
 option(CBOSTM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CBOSTM_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(CBOSTM_WARNINGS_AS_ERRORS "Treat warnings in our code as errors" OFF)
@@ -30,7 +30,7 @@ find_package(SQLite3 REQUIRED)
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io filters octree)
 
-# Installed binaries find libcbostm without LD_LIBRARY_PATH.
+# Installed binaries find cbostm's libraries without LD_LIBRARY_PATH.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 add_subdirectory(src)

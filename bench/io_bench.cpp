@@ -1,6 +1,6 @@
 // read_frame against PCL's typed loader on real frames, and write_pcd per encoding.
 // Data folder: $CBOSTM_EXTERNAL_DATA, else shared/data/external beside the checkout.
-#include <cbostm/io.hpp>
+#include <cbostm/io/frame_io.hpp>
 
 #include <benchmark/benchmark.h>
 #include <pcl/io/pcd_io.h>

@@ -3,9 +3,9 @@
 // signature with random bits flipped, spread over four labels. And what runs once per load of the
 // templates: `score: auto`'s choice (choose_scoring: leave-one-out under three scores) and the
 // `auto` reject threshold.
-#include <cbostm/classifier.hpp>
-#include <cbostm/scoring_choice.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/match/classifier.hpp>
+#include "match/scoring_choice.hpp"
+#include <cbostm/match/site.hpp>
 
 #include <benchmark/benchmark.h>
 

@@ -7,16 +7,21 @@
 //   cbostm_signature_scalar  the same with the portable one-point-at-a-time loop
 //   cbostm_classify    the whole classify of one object (SiteClassifier::classify, only = door)
 //   cbostm_classify_6  classify of all six objects of the site from one frame
+//   cbostm_inspect     the one-frame API on the owning Frame (Inspector::inspect, only = door)
+//   cbostm_inspect_view_pcl          the same from a FrameView over pcl::PointCloud<PointXYZ>'s memory
+//   cbostm_inspect_view_pointcloud2  the same from a FrameView over a PointCloud2-like buffer:
+//                      32-byte points, fields rgb z _ x y, 16 bytes of padding after every row
 //   lazy_rows          an alternative inner loop for the same signature (see below)
 //   pcl_*              transformPointCloud / CropBox / VoxelGrid, then the same bits and matching
 //
 // Every PCL variant checks that its occupied bits equal ours and stops with an error otherwise.
-#include <cbostm/classifier.hpp>
-#include <cbostm/occupancy.hpp>
-#include <cbostm/recorder.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/inspector.hpp>
+#include <cbostm/match/classifier.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/match/recorder.hpp>
+#include <cbostm/match/site.hpp>
 #include <cbostm/synth/world.hpp>
-#include <cbostm/template_store.hpp>
+#include <cbostm/match/template_store.hpp>
 
 #include <benchmark/benchmark.h>
 #include <pcl/common/transforms.h>
@@ -26,6 +31,7 @@
 #include <pcl/point_types.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -47,8 +53,11 @@ struct Fixture {
   cbostm::Site site;
   std::unique_ptr<cbostm::TemplateStore> store;
   std::unique_ptr<cbostm::SiteClassifier> classifier;
+  std::unique_ptr<cbostm::Inspector> inspector;
   cbostm::Frame frame;
   pcl::PointCloud<pcl::PointXYZ> cloud;  // the same frame as a PCL user holds it
+  std::vector<std::byte> cloud2;         // and as a ROS driver's PointCloud2 data
+  static constexpr std::size_t kStep2 = 32, kRowPad2 = 16, kX2 = 12, kY2 = 16, kZ2 = 4;
   std::size_t nan_points = 0;
 
   Fixture() {
@@ -73,6 +82,7 @@ struct Fixture {
         }
       }
     classifier = std::make_unique<cbostm::SiteClassifier>(site, *store);
+    inspector = std::make_unique<cbostm::Inspector>(site, *store);
     FrameRequest req;
     req.object = kObject;
     req.label = "closed";
@@ -87,6 +97,16 @@ struct Fixture {
       cloud[i] = pcl::PointXYZ(p.x(), p.y(), p.z());
       if (!p.allFinite()) ++nan_points;
     }
+    const std::size_t row_step = frame.width * kStep2 + kRowPad2;
+    cloud2.assign(row_step * frame.height, std::byte{0x7f});
+    for (std::uint32_t v = 0; v < frame.height; ++v)
+      for (std::uint32_t u = 0; u < frame.width; ++u) {
+        const Eigen::Vector3f& p = frame.points[v * frame.width + u];
+        std::byte* at = cloud2.data() + v * row_step + u * kStep2;
+        std::memcpy(at + kX2, &p.x(), 4);
+        std::memcpy(at + kY2, &p.y(), 4);
+        std::memcpy(at + kZ2, &p.z(), 4);
+      }
   }
   ~Fixture() {
     std::error_code ec;
@@ -309,6 +329,37 @@ void BM_cbostm_classify_6(benchmark::State& state) {
   frame_counters(state, f);
 }
 
+// The one-frame API on `view`, which must read as the closed door it shows.
+void inspect_door(benchmark::State& state, const cbostm::FrameView& view) {
+  Fixture& f = fixture();
+  cbostm::InspectOptions only;
+  only.object = kObject;
+  std::string label;
+  for (auto _ : state) {
+    const auto r = f.inspector->inspect(view, f.frame.W_T_S, only);
+    label = r.objects.front().label;
+    benchmark::DoNotOptimize(label);
+  }
+  if (label != "closed") return state.SkipWithError(("inspected the closed door as " + label).c_str());
+  state.SetLabel(cbostm::occupancy_kernel());
+  frame_counters(state, f);
+}
+
+void BM_cbostm_inspect(benchmark::State& state) { inspect_door(state, fixture().frame); }
+
+void BM_cbostm_inspect_view_pcl(benchmark::State& state) {
+  const Fixture& f = fixture();
+  inspect_door(state, cbostm::FrameView(f.cloud.points.data(), f.cloud.width, f.cloud.height,
+                                        {sizeof(pcl::PointXYZ), 0, 4, 8}));
+}
+
+void BM_cbostm_inspect_view_pointcloud2(benchmark::State& state) {
+  const Fixture& f = fixture();
+  inspect_door(state, cbostm::FrameView(f.cloud2.data(), f.frame.width, f.frame.height,
+                                        {Fixture::kStep2, Fixture::kX2, Fixture::kY2, Fixture::kZ2},
+                                        f.frame.width * Fixture::kStep2 + Fixture::kRowPad2));
+}
+
 void BM_pcl_transform_crop_voxel(benchmark::State& state) {
   const Fixture& f = fixture();
   if (!check_same_bits(state, our_bits(f), pcl_transform_crop_voxel(f.cloud, f.object(), f.frame.W_T_S))) return;
@@ -352,6 +403,9 @@ BENCHMARK(BM_cbostm_signature_scalar)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_lazy_rows_signature)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_classify)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_classify_6)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_inspect)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_inspect_view_pcl)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_inspect_view_pointcloud2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_pcl_transform_crop_voxel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_pcl_cropbox_transform_voxel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_pcl_classify)->Unit(benchmark::kMicrosecond);

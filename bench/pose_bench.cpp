@@ -5,9 +5,9 @@
 // against the hinge alone and measured against the wall as well (counter angle_err_deg).
 //
 //   pose_bench --benchmark_filter=. --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-#include <cbostm/occupancy.hpp>
-#include <cbostm/pose.hpp>
-#include <cbostm/pose_estimator.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/rotation.hpp>
+#include <cbostm/pose/pose_estimator.hpp>
 #include <cbostm/synth/objects.hpp>
 #include <cbostm/synth/reference_models.hpp>
 #include <cbostm/synth/world.hpp>

@@ -7,7 +7,8 @@ set(CBOSTM_EXTERNAL_DATA "${PROJECT_SOURCE_DIR}/../shared/data/external" CACHE P
 
 # Shared helpers for tests: realistic organised frames made in code.
 add_library(cbostm_test_support STATIC support/test_frames.cpp support/run_command.cpp support/template_fixtures.cpp)
-target_include_directories(cbostm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# Tests may reach the library's private helpers (src/util, src/match) to test them directly.
+target_include_directories(cbostm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cbostm_test_support PUBLIC cbostm::cbostm GTest::gtest)
 cbostm_target_options(cbostm_test_support)
 

@@ -1,15 +1,7 @@
-# Sources of this part are added to the cbostm library target.
-target_sources(cbostm PRIVATE
-  metrics.cpp
-  metrics_json.cpp
-  metrics_tables.cpp
-  model_symmetries.cpp
-  pose_metrics.cpp
-  pose_metrics_table.cpp
-  pose_truth.cpp
-  predictions_csv.cpp
-  report.cpp
-  report_svg.cpp
-  svg.cpp
-  table.cpp
-)
+# Metrics, reports and the evaluation protocol of `cboscan eval` (docs/metrics.md).
+cbostm_add_component(eval
+  SOURCES
+    dataset.cpp evaluation.cpp metrics.cpp metrics_json.cpp metrics_tables.cpp pose_metrics.cpp
+    pose_metrics_table.cpp pose_truth.cpp predictions_csv.cpp report.cpp report_svg.cpp svg.cpp table.cpp
+  PUBLIC cbostm::inspect
+  PRIVATE cbostm::io yaml-cpp fmt::fmt)

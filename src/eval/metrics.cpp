@@ -1,7 +1,7 @@
 // Confusion matrix and the figures of eq. 5.1-5.5 of the dissertation, per label and per model.
-#include <cbostm/error.hpp>
-#include <cbostm/metrics.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/eval/metrics.hpp>
+#include <cbostm/match/site.hpp>
 
 #include <algorithm>
 #include <unordered_map>

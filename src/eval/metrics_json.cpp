@@ -1,6 +1,6 @@
 // metrics.json: the figures of a MetricsReport keyed by model and label (schema in docs/metrics.md).
-#include <cbostm/json.hpp>
-#include <cbostm/metrics.hpp>
+#include "util/json.hpp"
+#include <cbostm/eval/metrics.hpp>
 
 #include <algorithm>
 

@@ -1,6 +1,6 @@
 // Terminal tables laid out as the dissertation's tables 5.1-5.16: confusion matrix with true
 // conditions as rows and predictions as columns, the per-label figures, then one row per model.
-#include <cbostm/metrics.hpp>
+#include <cbostm/eval/metrics.hpp>
 
 #include "eval/metrics_tables.hpp"
 #include "eval/table.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // The tables of a MetricsReport, shared by the terminal text and the Markdown report.
-#include <cbostm/metrics.hpp>
+#include <cbostm/eval/metrics.hpp>
 
 #include "eval/table.hpp"
 

@@ -1,9 +1,9 @@
-// Scoring one pose estimate against its truth, and the per-model summary (include/cbostm/pose_metrics.hpp).
-#include <cbostm/pose_metrics.hpp>
+// Scoring one pose estimate against its truth, and the per-model summary (include/cbostm/eval/pose_metrics.hpp).
+#include <cbostm/eval/pose_metrics.hpp>
 
-#include <cbostm/classifier.hpp>
-#include <cbostm/error.hpp>
-#include <cbostm/pose_estimator.hpp>
+#include <cbostm/match/classifier.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/pose/pose_estimator.hpp>
 
 #include <fmt/core.h>
 

@@ -1,5 +1,5 @@
 // The pose errors as a table (terminal text and the Markdown report): one row per model.
-#include <cbostm/pose_metrics.hpp>
+#include <cbostm/eval/pose_metrics.hpp>
 
 #include "eval/metrics_tables.hpp"
 #include "eval/table.hpp"

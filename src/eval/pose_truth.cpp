@@ -1,9 +1,9 @@
-// The pose and angle of a truth sidecar (include/cbostm/pose_truth.hpp).
-#include <cbostm/pose_truth.hpp>
+// The pose and angle of a truth sidecar (include/cbostm/eval/pose_truth.hpp).
+#include <cbostm/eval/pose_truth.hpp>
 
-#include "yaml_util.hpp"
+#include "match/yaml_util.hpp"
 
-#include <cbostm/pose.hpp>
+#include <cbostm/core/rotation.hpp>
 
 namespace cbostm {
 

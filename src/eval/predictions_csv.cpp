@@ -1,8 +1,8 @@
 // predictions.csv: RFC 4180 records, one observation per line, columns found by header name.
-#include <cbostm/error.hpp>
-#include <cbostm/metrics.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/eval/metrics.hpp>
 
-#include <cbostm/atomic_file.hpp>
+#include "util/atomic_file.hpp"
 
 #include <fmt/core.h>
 

@@ -1,9 +1,9 @@
 // report.md: what was evaluated, a summary of all models, then per model its pictures, the
 // confusion matrix and the per-label table, and last every warning.
-#include <cbostm/error.hpp>
-#include <cbostm/report.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/eval/report.hpp>
 
-#include <cbostm/atomic_file.hpp>
+#include "util/atomic_file.hpp"
 #include "eval/metrics_tables.hpp"
 #include "eval/table.hpp"
 

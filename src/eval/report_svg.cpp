@@ -1,6 +1,6 @@
 // The report's pictures: grouped bars of the four figures (as the dissertation's figure 5.6) and
 // the confusion matrix as a heat map shaded by the share of each true row.
-#include <cbostm/report.hpp>
+#include <cbostm/eval/report.hpp>
 
 #include "eval/svg.hpp"
 

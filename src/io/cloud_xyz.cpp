@@ -1,6 +1,6 @@
 #include "io/cloud_xyz.hpp"
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
 #include <fmt/core.h>
 

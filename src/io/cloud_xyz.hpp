@@ -2,7 +2,7 @@
 // Takes x, y and z (or a normal's three components) out of packed point data by offset, stride
 // and type, whatever other fields sit around them, so one loop serves every PCD and PLY layout
 // (interleaved or planar).
-#include <cbostm/frame.hpp>
+#include <cbostm/core/frame.hpp>
 
 #include <pcl/PCLPointCloud2.h>
 

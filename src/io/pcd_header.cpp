@@ -1,6 +1,6 @@
 #include "io/pcd_header.hpp"
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
 #include "io/text_fields.hpp"
 

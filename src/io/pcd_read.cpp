@@ -1,7 +1,7 @@
 // read_pcd: our header check, then binary and binary_compressed data decoded here (PCL's
 // own reader spends ~35 ms un-transposing a 640x480 compressed frame; LZF itself takes ~4 ms),
 // ascii data handed to PCL's PCDReader once every line has been checked.
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
 #include "io/cloud_xyz.hpp"
 #include "io/pcd_header.hpp"

@@ -1,9 +1,9 @@
 // write_pcd: x y z (and normal_x normal_y normal_z when the frame has normals) float32 in any
 // of the three PCD encodings, VIEWPOINT = W_T_S, written through write_file_atomically so the
 // file appears whole or not at all.
-#include <cbostm/atomic_file.hpp>
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
+#include "util/atomic_file.hpp"
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
 
 #include <fmt/core.h>
 #include <fmt/format.h>

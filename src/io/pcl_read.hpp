@@ -1,7 +1,7 @@
 #pragma once
 // Runs one of PCL's file readers into a PCLPointCloud2 and turns each way it can fail (an
 // exception, a non-zero return) into one cbostm::Error. PCL's console is silenced first.
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
 #include "io/pcl_quiet.hpp"
 

@@ -1,6 +1,6 @@
 // read_ply: our header scan for the checks and messages, then PCL's PLYReader into a blob.
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
 #include "io/cloud_xyz.hpp"
 #include "io/pcl_quiet.hpp"

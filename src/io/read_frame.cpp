@@ -1,7 +1,7 @@
 // read_frame: checks that the path is a readable file, then hands it to the reader for its
 // extension. Every failure leaves as cbostm::Error naming the file.
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
 
 #include "io/readers.hpp"
 

@@ -1,7 +1,7 @@
 #pragma once
 // The per-format readers behind cbostm::read_frame. Both expect an existing, non-empty regular
 // file and throw cbostm::Error whose message starts with the file name.
-#include <cbostm/frame.hpp>
+#include <cbostm/core/frame.hpp>
 
 #include <cstdint>
 #include <filesystem>

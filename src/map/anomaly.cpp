@@ -1,7 +1,7 @@
-#include <cbostm/anomaly.hpp>
+#include <cbostm/map/anomaly.hpp>
 
-#include <cbostm/error.hpp>
-#include <cbostm/pose.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/rotation.hpp>
 
 #include <fmt/core.h>
 #include <fmt/format.h>

@@ -1,6 +1,6 @@
 #include "map/map_doc.hpp"
 
-#include <cbostm/json.hpp>
+#include "util/json.hpp"
 
 #include <yaml-cpp/yaml.h>
 

@@ -1,10 +1,10 @@
-#include <cbostm/map_export.hpp>
+#include <cbostm/map/map_export.hpp>
 
 #include "map/map_doc.hpp"
 
-#include <cbostm/atomic_file.hpp>
-#include <cbostm/error.hpp>
-#include <cbostm/pose.hpp>
+#include "util/atomic_file.hpp"
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/rotation.hpp>
 
 #include <fmt/core.h>
 

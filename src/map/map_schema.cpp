@@ -2,7 +2,7 @@
 
 #include "map/sqlite_util.hpp"
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
 #include <fmt/core.h>
 

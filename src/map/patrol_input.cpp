@@ -1,9 +1,9 @@
-#include <cbostm/patrol_input.hpp>
+#include <cbostm/map/patrol_input.hpp>
 
-#include "yaml_util.hpp"
+#include "match/yaml_util.hpp"
 
-#include <cbostm/error.hpp>
-#include <cbostm/pose.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/rotation.hpp>
 
 #include <fmt/core.h>
 

@@ -1,7 +1,7 @@
-#include <cbostm/patrol_runner.hpp>
+#include <cbostm/map/patrol_runner.hpp>
 
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
 
 #include <fmt/core.h>
 
@@ -23,8 +23,8 @@ std::string patrol_frame_key(const std::filesystem::path& frame) {
 }
 
 PatrolRunner::PatrolRunner(const Site& site, TemplateStore& store, SemanticMap& map, PatrolConfig config)
-    : site_(site), store_(store), map_(map), config_(std::move(config)), detector_(site, config_.clock) {
-  classifier_.emplace(site_, store_);
+    : site_(site), store_(store), map_(map), config_(std::move(config)), detector_(site, config_.clock),
+      inspector_(site, store) {
   map_.transaction([&] { map_.sync_objects(site_); });
   restore_tracks();
 }
@@ -38,35 +38,7 @@ void PatrolRunner::restore_tracks() {
 }
 
 bool PatrolRunner::refresh_templates() {
-  if (!store_.refresh(site_)) return false;
-  classifier_.emplace(site_, store_);  // recomputes the `auto` thresholds from the new templates
-  return true;
-}
-
-std::optional<Eigen::Isometry3d> PatrolRunner::estimate_pose(Classification& c, const ObjectSpec& spec,
-                                                             const Frame& frame, const Eigen::Isometry3d& W_T_S,
-                                                             std::string& why) {
-  why.clear();
-  if (c.rejected) return std::nullopt;  // none of the object's known shapes: nothing to fit a reference to
-  // The reference of the winning label, else only one of a label with the same state (not any, as
-  // classify does: a missing extinguisher's wall fits the present one's reference well enough to
-  // give a pose). Handed over alone, so the pose it stands for is known.
-  const std::vector<const Template*> templates = store_.for_object(spec.id);
-  const Template* chosen = ObjectPoser::choose_reference(spec, c.best_match, templates, ReferenceFallback::same_state);
-  if (!chosen) {
-    const auto has_reference = [](const Template* t) { return !t->reference.empty(); };
-    if (spec.hinge && std::any_of(templates.begin(), templates.end(), has_reference))
-      why = fmt::format("no reference of '{}' (the closed leaf) recorded", spec.labels.front());
-    return std::nullopt;
-  }
-  try {
-    why = poser_.attach(c, spec, {chosen}, frame, W_T_S);
-    if (why.empty()) return poser_.reference_pose(spec, *chosen);
-  } catch (const Error& e) {
-    why = e.what();
-  }
-  c.pose.reset();
-  return std::nullopt;
+  return inspector_.refresh();  // recomputes the `auto` thresholds from the new templates
 }
 
 PatrolOutcome PatrolRunner::skip(const std::filesystem::path& frame, double stamp, const std::string& reason) {
@@ -110,7 +82,7 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
     if (info.base_pose) {
       if (robot.empty())
         throw Error(fmt::format("{}: a base_pose but no robot: its sensor extrinsic is unknown", info.sidecar.string()));
-      W_T_S = *info.base_pose * site_.robot(robot).R_T_S;
+      W_T_S = site_.sensor_pose(robot, *info.base_pose);
     } else {
       if (!robot.empty() && !site_.robots.empty()) (void)site_.robot(robot);
       W_T_S = frame.W_T_S;
@@ -119,25 +91,16 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
     return skip(info.path, info.stamp, e.what());
   }
 
-  std::vector<Classification> results = classifier_->classify(frame, W_T_S);
-  if (results.empty()) {
-    const bool any_templates = !store_.all().empty();
-    return skip(info.path, info.stamp,
-                any_templates ? fmt::format("{}: no object in view (fewer than min_area_points points in every area "
-                                            "that has templates)",
-                                            info.path.string())
-                              : fmt::format("{}: no templates in {} for any object", info.path.string(),
-                                            store_.dir().string()));
-  }
+  FrameInspection seen_now = inspector_.inspect(frame, W_T_S);
+  if (seen_now.status == FrameInspection::Status::no_templates)
+    return skip(info.path, info.stamp, fmt::format("{}: {}", info.path.string(), seen_now.message));
+  if (!seen_now.ok()) return skip(info.path, info.stamp, seen_now.message);
+  std::vector<ObjectInspection>& results = seen_now.objects;
 
   PatrolOutcome out;
   out.robot = robot;
-  std::vector<std::optional<Eigen::Isometry3d>> expected(results.size());
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    std::string why;
-    expected[i] = estimate_pose(results[i], site_.object(results[i].object_id), frame, W_T_S, why);
-    if (!why.empty()) out.no_pose.push_back(fmt::format("{}: no pose: {}", results[i].object_id, why));
-  }
+  for (const ObjectInspection& r : results)
+    if (r.pose_missing()) out.no_pose.push_back(fmt::format("{}: no pose: {}", r.object_id(), r.pose_reason));
   try {
     map_.transaction([&] {
       out.events.clear();
@@ -146,24 +109,23 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
       f.stamp = info.stamp;
       f.robot = robot;
       const std::int64_t frame_id = map_.add_frame(f);
-      for (std::size_t i = 0; i < results.size(); ++i) {
-        const Classification& c = results[i];
-        const ObjectSpec& spec = site_.object(c.object_id);
+      for (const ObjectInspection& r : results) {
+        const Classification& c = r.match;
         MapObservation o;
         o.frame_id = frame_id;
         o.stamp = info.stamp;
         o.robot = robot;
         o.object_id = c.object_id;
         o.model = c.model;
-        o.label = c.label;
-        o.state = spec.state_of(c.label);
+        o.label = r.label;
+        o.state = r.state;
         o.score = c.score;
         o.runner_up = c.runner_up;
         o.runner_up_score = c.runner_up_score;
         o.rejected = c.rejected;
         o.points = c.points;
         if (info.truth_object == c.object_id) o.truth = info.truth_label;
-        o.pose = c.pose;
+        o.pose = r.pose;
         ObjectObservation seen;
         seen.id = map_.add_observation(o);
         seen.object_id = o.object_id;
@@ -171,8 +133,10 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
         seen.robot = robot;
         seen.label = o.label;
         seen.state = o.state;
-        if (c.pose) seen.W_T_O = c.pose->W_T_O;
-        seen.expected_W_T_O = expected[i];
+        if (r.pose) {
+          seen.W_T_O = r.pose->W_T_O;
+          seen.expected_W_T_O = r.reference_W_T_O;  // where the object belongs
+        }
         for (AlertEvent& e : detector_.observe(seen)) {
           (void)map_.apply(e);
           out.events.push_back(std::move(e));

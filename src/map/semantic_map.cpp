@@ -1,10 +1,10 @@
-#include <cbostm/semantic_map.hpp>
+#include <cbostm/map/semantic_map.hpp>
 
 #include "map/map_schema.hpp"
 #include "map/sqlite_util.hpp"
 
-#include <cbostm/error.hpp>
-#include <cbostm/pose.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/rotation.hpp>
 
 #include <fmt/core.h>
 #include <fmt/format.h>

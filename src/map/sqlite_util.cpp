@@ -1,6 +1,6 @@
 #include "map/sqlite_util.hpp"
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
 #include <fmt/core.h>
 

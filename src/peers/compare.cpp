@@ -1,14 +1,13 @@
 // One pass over train/ to teach every method, one over test/ to classify each frame with each.
 #include <cbostm/peers/compare.hpp>
 
-#include <cbostm/classifier.hpp>
-#include <cbostm/dataset.hpp>
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
-#include <cbostm/object_pose.hpp>
-#include <cbostm/occupancy.hpp>
-#include <cbostm/recorder.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/inspector.hpp>
+#include <cbostm/eval/dataset.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/match/recorder.hpp>
+#include <cbostm/match/site.hpp>
 
 #include <fmt/core.h>
 
@@ -38,7 +37,6 @@ struct ObjectPeers {
   std::vector<std::size_t> crop_labels;             // index into trained_labels
   std::vector<std::string> trained_labels;          // labels with training frames, in site order
   std::optional<PointNetClassifier> pointnet;
-  std::optional<ObjectMatcher> matcher;  // cbostm itself, with the site's score and reject rule
 
   explicit ObjectPeers(HistogramDistance d) : esf(d) {}
 };
@@ -101,9 +99,6 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
     for (const auto& t : p.templates) seen.insert(t.label);
     for (const auto& l : o.labels)
       if (seen.count(l)) p.trained_labels.push_back(l);
-    std::vector<const Template*> ptrs;
-    for (const auto& t : p.templates) ptrs.push_back(&t);
-    p.matcher.emplace(o, ptrs);
     if (!with_pointnet || p.crops.empty()) continue;
     for (std::size_t i = 0; i < p.templates.size(); ++i) {
       const auto it = std::find(p.trained_labels.begin(), p.trained_labels.end(), p.templates[i].label);
@@ -124,9 +119,15 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
   }
   out.train_frames = train.size();
 
+  // cbostm itself, as `cboscan classify` answers: the site's score and reject rule, and a hinged
+  // object's label from its opening.
+  std::vector<Template> all_templates;
+  for (const auto& o : site.objects)
+    for (const auto& t : peers.at(o.id).templates) all_templates.push_back(t);
+  const Inspector inspector(site, std::move(all_templates));
+
   // Test split: each frame through each method, timed from the loaded frame to the label.
   log(fmt::format("classifying {} test frames", test_all.size()));
-  ObjectPoser poser;
   for (const auto& item : test_all) {
     const ObjectSpec& obj = site.object(item.object_id);
     ObjectPeers& p = peers.at(obj.id);
@@ -141,11 +142,12 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
     const std::string file = dataset_relative(item.file, dataset);
 
     auto t0 = Clock::now();
-    auto c = p.matcher->classify(frame, frame.W_T_S);
-    // As `cboscan classify` does: a hinged object with label angles takes its label from its opening.
-    if (obj.label_from_opening()) (void)poser.attach(c, obj, p.matcher->templates(), frame, frame.W_T_S);
+    InspectOptions only;
+    only.object = obj.id;
+    const FrameInspection r = inspector.inspect(frame, frame.W_T_S, only);
     cbo.frame_seconds.push_back(seconds_since(t0));
-    cbo.predictions.push_back({file, obj.id, obj.model, item.label, c.label, c.score});
+    const ObjectInspection& c = r.objects.front();
+    cbo.predictions.push_back({file, obj.id, obj.model, item.label, c.label, c.match.score});
 
     t0 = Clock::now();
     const auto crop = crop_to_area(frame.points, frame.W_T_S, obj.area);

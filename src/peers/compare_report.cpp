@@ -1,7 +1,8 @@
 // The side-by-side tables of a PeerComparison: one row per model and method (seed table 5.16).
 #include <cbostm/peers/compare.hpp>
 
-#include <cbostm/json.hpp>
+#include "util/atomic_file.hpp"
+#include "util/json.hpp"
 
 #include "eval/table.hpp"
 
@@ -134,6 +135,15 @@ std::string peers_json(const PeerComparison& c) {
   w.end_object();
   w.end_object();
   return w.str();
+}
+
+void write_peer_report(const std::filesystem::path& out, const PeerComparison& c, const std::string& dataset) {
+  std::filesystem::create_directories(out);
+  for (const auto& m : c.methods) write_predictions_csv(out / ("predictions-" + m.method + ".csv"), m.predictions);
+  write_file_atomically(out / "peers.json", peers_json(c) + "\n");
+  std::string md = "# cbostm and its peers\n\nDataset: `" + dataset + "`\n\n" + peers_markdown(c);
+  for (const auto& m : c.methods) md += "\n## " + m.method + "\n\n```\n" + metrics_tables(m.metrics) + "```\n";
+  write_file_atomically(out / "peers.md", md);
 }
 
 }  // namespace cbostm::peers

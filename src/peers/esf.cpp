@@ -1,6 +1,6 @@
 #include <cbostm/peers/esf.hpp>
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
 #include <pcl/features/esf.h>
 #include <pcl/point_cloud.h>

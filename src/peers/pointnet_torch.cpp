@@ -2,7 +2,7 @@
 // Sets for 3D Classification and Segmentation", CVPR 2017, fig. 2 without the T-Nets.
 #include <cbostm/peers/pointnet.hpp>
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
 #include <torch/torch.h>
 

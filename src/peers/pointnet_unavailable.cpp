@@ -1,7 +1,7 @@
 // PointNetClassifier when cbostm was configured without libtorch: it says so and does nothing else.
 #include <cbostm/peers/pointnet.hpp>
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
 namespace cbostm::peers {
 

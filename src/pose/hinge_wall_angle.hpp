@@ -5,7 +5,7 @@
 // angle between two planes seen in one frame does not move with the frame: the wall beside and
 // above the leaf (beyond its reach) and the leaf itself are each fitted as a plane through the
 // hinge's direction, and the angle between them is the opening.
-#include <cbostm/site.hpp>
+#include <cbostm/match/site.hpp>
 
 #include <Eigen/Geometry>
 #include <optional>

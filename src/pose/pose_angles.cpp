@@ -1,5 +1,5 @@
-#include <cbostm/pose.hpp>
-#include <cbostm/pose_estimator.hpp>
+#include <cbostm/core/rotation.hpp>
+#include <cbostm/pose/pose_estimator.hpp>
 
 #include <cmath>
 #include <numbers>

@@ -7,9 +7,9 @@
 #include "view_coverage.hpp"
 #include "voxel_thin.hpp"
 
-#include <cbostm/error.hpp>
-#include <cbostm/pose.hpp>
-#include <cbostm/pose_estimator.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/rotation.hpp>
+#include <cbostm/pose/pose_estimator.hpp>
 
 #include <algorithm>
 #include <cmath>

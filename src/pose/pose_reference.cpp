@@ -1,6 +1,6 @@
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
-#include <cbostm/pose_reference.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/pose/pose_reference.hpp>
 
 #include <cmath>
 #include <fmt/format.h>

@@ -1,6 +1,6 @@
 #include "surface_lookup.hpp"
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
 #include <cmath>
 #include <limits>

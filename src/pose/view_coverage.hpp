@@ -7,7 +7,7 @@
 // where it saw nothing.
 #include "point_to_plane.hpp"
 
-#include <cbostm/area.hpp>
+#include <cbostm/core/area.hpp>
 
 #include <Eigen/Geometry>
 

@@ -1,9 +1,9 @@
 #include <cbostm/synth/dataset.hpp>
 
-#include <cbostm/atomic_file.hpp>
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
-#include <cbostm/pose.hpp>
+#include "util/atomic_file.hpp"
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/core/rotation.hpp>
 #include <cbostm/synth/preview.hpp>
 #include <cbostm/synth/reference_models.hpp>
 

@@ -2,8 +2,8 @@
 // times, for the semantic map.
 #include <cbostm/synth/dataset.hpp>
 
-#include <cbostm/atomic_file.hpp>
-#include <cbostm/error.hpp>
+#include "util/atomic_file.hpp"
+#include <cbostm/core/error.hpp>
 
 #include "dataset_io.hpp"
 #include "seed.hpp"

@@ -1,7 +1,7 @@
 #include <cbostm/synth/preview.hpp>
 
-#include <cbostm/atomic_file.hpp>
-#include <cbostm/error.hpp>
+#include "util/atomic_file.hpp"
+#include <cbostm/core/error.hpp>
 
 #include <fmt/core.h>
 #include <zlib.h>

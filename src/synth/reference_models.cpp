@@ -1,6 +1,6 @@
 #include <cbostm/synth/reference_models.hpp>
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 #include <cbostm/synth/objects.hpp>
 
 #include "transforms.hpp"

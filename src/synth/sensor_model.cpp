@@ -1,8 +1,8 @@
 #include <cbostm/synth/sensor_model.hpp>
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 
-#include "yaml_util.hpp"
+#include "match/yaml_util.hpp"
 
 #include <fmt/core.h>
 

@@ -2,8 +2,8 @@
 
 #include "transforms.hpp"
 
-#include <cbostm/error.hpp>
-#include <cbostm/pose.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/rotation.hpp>
 #include <cbostm/synth/render.hpp>
 
 #include "seed.hpp"

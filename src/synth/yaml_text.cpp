@@ -3,7 +3,7 @@
 #include <cbostm/synth/reference_models.hpp>
 #include <cbostm/synth/world.hpp>
 
-#include <cbostm/pose.hpp>
+#include <cbostm/core/rotation.hpp>
 
 #include <fmt/core.h>
 

@@ -1,6 +1,6 @@
 // cboscan end to end: record, classify, eval and metrics on a small dataset made in code, plus the
 // exit statuses and messages a user sees on bad input.
-#include <cbostm/io.hpp>
+#include <cbostm/io/frame_io.hpp>
 
 #include "run_command.hpp"
 #include "temp_dir.hpp"

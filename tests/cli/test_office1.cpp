@@ -1,10 +1,10 @@
 // A real frame: PCL's office1.pcd (Kinect, 640x480, binary_compressed, NaN holes) with the closed
 // door in its back wall, against the site file in docs/examples/office1/.
-#include <cbostm/classifier.hpp>
-#include <cbostm/io.hpp>
-#include <cbostm/occupancy.hpp>
-#include <cbostm/pose.hpp>
-#include <cbostm/recorder.hpp>
+#include <cbostm/match/classifier.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/rotation.hpp>
+#include <cbostm/match/recorder.hpp>
 
 #include "run_command.hpp"
 #include "temp_dir.hpp"

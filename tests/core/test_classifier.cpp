@@ -1,9 +1,9 @@
 // Spatial template matching end to end on organised 640x480 frames with noise, missing returns and
 // a robot that never stops in exactly the same place.
-#include <cbostm/classifier.hpp>
-#include <cbostm/error.hpp>
-#include <cbostm/occupancy.hpp>
-#include <cbostm/recorder.hpp>
+#include <cbostm/match/classifier.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/match/recorder.hpp>
 
 #include "temp_dir.hpp"
 #include "test_frames.hpp"

@@ -1,7 +1,7 @@
 // The fused register-crop-voxelise pass against a plain double-precision oracle, on organised
 // 640x480 frames with noise and missing returns.
-#include <cbostm/occupancy.hpp>
-#include <cbostm/pose.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/rotation.hpp>
 
 #include "test_frames.hpp"
 

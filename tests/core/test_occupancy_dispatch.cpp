@@ -1,7 +1,7 @@
 // count_area_occupancy picks its loop at run time (AVX2 where the CPU has it); whichever it runs,
 // it must count exactly what the portable scalar loop counts: same cells, same totals.
-#include <cbostm/occupancy.hpp>
-#include <cbostm/pose.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/rotation.hpp>
 
 #include "test_frames.hpp"
 

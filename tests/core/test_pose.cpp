@@ -1,4 +1,4 @@
-#include <cbostm/pose.hpp>
+#include <cbostm/core/rotation.hpp>
 
 #include <gtest/gtest.h>
 

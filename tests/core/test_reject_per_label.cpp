@@ -2,10 +2,10 @@
 // threshold. A closed window is one tight shape; an open one is either sash at any angle, more set-ups
 // than anyone records, so a frame unlike every closed template is open even when no open template
 // is like it either.
-#include <cbostm/classifier.hpp>
-#include <cbostm/dataset.hpp>
-#include <cbostm/io.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/match/classifier.hpp>
+#include <cbostm/eval/dataset.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/match/site.hpp>
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
 // `score: auto`: the leave-one-out choice between the scores, on signatures built to tell them
 // apart and on rendered windows, whose open sashes (glass gives no return) differ from the closed
 // window in a few cells of many empty ones.
-#include <cbostm/classifier.hpp>
-#include <cbostm/dataset.hpp>
-#include <cbostm/io.hpp>
-#include <cbostm/recorder.hpp>
-#include <cbostm/scoring_choice.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/match/classifier.hpp>
+#include <cbostm/eval/dataset.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/match/recorder.hpp>
+#include "match/scoring_choice.hpp"
+#include <cbostm/match/site.hpp>
 
 #include <gtest/gtest.h>
 
@@ -110,7 +110,7 @@ TEST(ScoringChoice, RenderedWindowsGetTheScoreThatReadsThemBetter) {
   const std::vector<cbostm::Template> ts = cbostm::test::record_split(out, site, window);
   const cbostm::ObjectMatcher chosen(window, pointers(ts));
   ASSERT_TRUE(chosen.scoring_choice().has_value());
-  EXPECT_EQ(chosen.object().scoring, cbostm::Scoring::jaccard) << chosen.scoring_choice()->summary();
+  EXPECT_EQ(chosen.object().scoring, cbostm::Scoring::jaccard) << *chosen.scoring_choice();
   cbostm::ObjectSpec seed_score = window;
   seed_score.scoring = cbostm::Scoring::agreement;
   const cbostm::ObjectMatcher agreement(seed_score, pointers(ts));

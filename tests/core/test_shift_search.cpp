@@ -1,11 +1,11 @@
 // The shift search (docs/method.md#shift-search): the area's grid read off half-cell counts at
 // -1/0/+1 half cell. The zero shift must be exactly today's signature, whichever loop counts; a
 // scene that sits a few centimetres off its area must match its template better with the search.
-#include <cbostm/classifier.hpp>
-#include <cbostm/error.hpp>
-#include <cbostm/occupancy.hpp>
-#include <cbostm/recorder.hpp>
-#include <cbostm/template_store.hpp>
+#include <cbostm/match/classifier.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/match/recorder.hpp>
+#include <cbostm/match/template_store.hpp>
 
 #include "temp_dir.hpp"
 #include "test_frames.hpp"

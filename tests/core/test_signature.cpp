@@ -1,4 +1,4 @@
-#include <cbostm/signature.hpp>
+#include <cbostm/core/signature.hpp>
 
 #include <gtest/gtest.h>
 

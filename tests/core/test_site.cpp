@@ -1,5 +1,5 @@
-#include <cbostm/error.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/match/site.hpp>
 
 #include "temp_dir.hpp"
 

@@ -1,7 +1,7 @@
-#include <cbostm/error.hpp>
-#include <cbostm/occupancy.hpp>
-#include <cbostm/site.hpp>
-#include <cbostm/template_store.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/match/site.hpp>
+#include <cbostm/match/template_store.hpp>
 
 #include "temp_dir.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 // Helpers for the eval tests: predictions expanded from a confusion matrix, a scratch folder.
-#include <cbostm/metrics.hpp>
+#include <cbostm/eval/metrics.hpp>
 
 #include <gtest/gtest.h>
 

@@ -3,8 +3,8 @@
 // checked to within its rounding (it truncates some figures, e.g. 94.44 printed as 94.4).
 #include "eval_test_util.hpp"
 
-#include <cbostm/error.hpp>
-#include <cbostm/metrics.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/eval/metrics.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

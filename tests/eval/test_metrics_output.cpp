@@ -1,7 +1,7 @@
 // metrics_json schema and the terminal tables.
 #include "eval_test_util.hpp"
 
-#include <cbostm/metrics.hpp>
+#include <cbostm/eval/metrics.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -2,12 +2,12 @@
 // detection on model clouds, the truth reader, and the simulator's references and hinges.
 #include "eval_test_util.hpp"
 
-#include <cbostm/classifier.hpp>
-#include <cbostm/error.hpp>
-#include <cbostm/pose.hpp>
-#include <cbostm/pose_estimator.hpp>
-#include <cbostm/pose_metrics.hpp>
-#include <cbostm/pose_truth.hpp>
+#include <cbostm/match/classifier.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/rotation.hpp>
+#include <cbostm/pose/pose_estimator.hpp>
+#include <cbostm/eval/pose_metrics.hpp>
+#include <cbostm/eval/pose_truth.hpp>
 #include <cbostm/synth/objects.hpp>
 #include <cbostm/synth/reference_models.hpp>
 #include <cbostm/synth/world.hpp>

@@ -2,8 +2,8 @@
 // errors that name the file and the line.
 #include "eval_test_util.hpp"
 
-#include <cbostm/error.hpp>
-#include <cbostm/metrics.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/eval/metrics.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 // labels, counts, axes and legend.
 #include "eval_test_util.hpp"
 
-#include <cbostm/report.hpp>
+#include <cbostm/eval/report.hpp>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -2,7 +2,7 @@
 // Helpers for the I/O tests: a scratch directory, whole-file read/write, frames made in code, and
 // an independent decoder of simple PCD files (text parsing and pcl::lzfDecompress only, not
 // PCL's reader) to check ours against.
-#include <cbostm/frame.hpp>
+#include <cbostm/core/frame.hpp>
 
 #include <gtest/gtest.h>
 

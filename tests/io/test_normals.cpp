@@ -1,7 +1,7 @@
 // Normals in frame files: our round trip in every encoding, PCL's writer read back by us, every real
 // file with normals against PCL's PointNormal loader, and the rules for partial or malformed fields.
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
 
 #include "io_test_util.hpp"
 

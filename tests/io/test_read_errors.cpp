@@ -1,7 +1,7 @@
 // Bad input made in a scratch directory: every case is refused with a cbostm::Error that names
 // the file (and the header line where one is promised), or read with the documented meaning.
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
 
 #include "io_test_util.hpp"
 

@@ -1,7 +1,7 @@
 // read_frame on every real PCD/PLY file in the external data folder, checked against an
 // independent decoder and against PCL's typed loader.
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
 
 #include "io_test_util.hpp"
 

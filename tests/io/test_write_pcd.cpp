@@ -1,7 +1,7 @@
 // write_pcd: bit-exact round trips in all three encodings, PCL reads what we write, and a failed
 // write leaves nothing behind.
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
 
 #include "io_test_util.hpp"
 

@@ -2,8 +2,8 @@
 
 #include "test_frames.hpp"
 
-#include <cbostm/io.hpp>
-#include <cbostm/recorder.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/match/recorder.hpp>
 
 #include <fmt/core.h>
 

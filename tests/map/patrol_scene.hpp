@@ -2,9 +2,9 @@
 // A small patrolled site made in code for the map tests: an extinguisher (present / missing /
 // obstructed) and a door (closed / open) on one wall, each inspected from its own stop, with a
 // timeline of states so the alerts a patrol must raise are known in advance.
-#include <cbostm/frame.hpp>
-#include <cbostm/site.hpp>
-#include <cbostm/template_store.hpp>
+#include <cbostm/core/frame.hpp>
+#include <cbostm/match/site.hpp>
+#include <cbostm/match/template_store.hpp>
 
 #include <filesystem>
 #include <string>

@@ -1,7 +1,7 @@
 // The anomaly detector on its own: observations in, alert events out, with explicit times.
-#include <cbostm/anomaly.hpp>
-#include <cbostm/error.hpp>
-#include <cbostm/pose.hpp>
+#include <cbostm/map/anomaly.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/rotation.hpp>
 
 #include "temp_dir.hpp"
 

@@ -1,9 +1,9 @@
 // cboscan patrol end to end on a 14-hour patrol made in code: the alerts it must raise and clear,
 // bad input on the way, the map commands, templates re-read during the run, and a SIGKILL in the
 // middle of a run followed by a restart.
-#include <cbostm/io.hpp>
-#include <cbostm/patrol_runner.hpp>
-#include <cbostm/recorder.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/map/patrol_runner.hpp>
+#include <cbostm/match/recorder.hpp>
 
 #include "patrol_scene.hpp"
 #include "run_command.hpp"

@@ -1,6 +1,6 @@
 // Which time and robot a frame has, and the order the patrol takes frames in.
-#include <cbostm/error.hpp>
-#include <cbostm/patrol_input.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/map/patrol_input.hpp>
 
 #include "temp_dir.hpp"
 

@@ -1,12 +1,12 @@
 // The patrol with poses: a free-standing cabinet whose templates keep a reference cloud is pushed
 // aside and turned, then put back. 640x480 frames with depth noise, made in code; the patrol must
 // raise `moved` and `rotated` once each after `confirm` frames, and clear each once when it is back.
-#include <cbostm/io.hpp>
-#include <cbostm/object_pose.hpp>
-#include <cbostm/occupancy.hpp>
-#include <cbostm/patrol_runner.hpp>
-#include <cbostm/pose.hpp>
-#include <cbostm/recorder.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/pose/object_pose.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/map/patrol_runner.hpp>
+#include <cbostm/core/rotation.hpp>
+#include <cbostm/match/recorder.hpp>
 
 #include "temp_dir.hpp"
 #include "test_frames.hpp"

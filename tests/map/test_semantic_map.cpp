@@ -1,9 +1,9 @@
 // The SQLite semantic map: schema version and migration, WAL, one transaction per frame, queries
 // and the export files.
-#include <cbostm/error.hpp>
-#include <cbostm/map_export.hpp>
-#include <cbostm/pose.hpp>
-#include <cbostm/semantic_map.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/map/map_export.hpp>
+#include <cbostm/core/rotation.hpp>
+#include <cbostm/map/semantic_map.hpp>
 
 #include "temp_dir.hpp"
 

@@ -1,5 +1,5 @@
 // cbostm and its peers on a tiny simulated split, through the library and through `cboscan peers`.
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 #include <cbostm/peers/compare.hpp>
 #include <cbostm/synth/dataset.hpp>
 

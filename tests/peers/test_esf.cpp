@@ -1,5 +1,5 @@
 // The ESF peer: descriptor shape, distances, and exact nearest neighbour.
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 #include <cbostm/peers/esf.hpp>
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // The PointNet peer's input (normalisation, sampling) and, when built with libtorch, its training.
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 #include <cbostm/peers/pointnet.hpp>
-#include <cbostm/pose.hpp>
+#include <cbostm/core/rotation.hpp>
 
 #include <gtest/gtest.h>
 

@@ -9,9 +9,9 @@
 // pose the robot believes (default localisation noise of the simulator), as cboscan classify would.
 #include "scene_sampling.hpp"
 
-#include <cbostm/occupancy.hpp>
-#include <cbostm/pose.hpp>
-#include <cbostm/pose_estimator.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/rotation.hpp>
+#include <cbostm/pose/pose_estimator.hpp>
 #include <cbostm/synth/world.hpp>
 
 #include <algorithm>

@@ -1,8 +1,8 @@
 #pragma once
 // Model references from the simulator's own solids: the surfaces of a scene's boxes and cylinders
 // sampled on a grid, with exact normals. The chair and door leaf references of the pose tests.
-#include <cbostm/pose_reference.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/pose/pose_reference.hpp>
+#include <cbostm/match/site.hpp>
 #include <cbostm/synth/render.hpp>
 #include <cbostm/synth/scene.hpp>
 #include <cbostm/synth/world.hpp>

@@ -2,10 +2,10 @@
 // symmetric box reported nearest its reference, hinge angles, and "no pose" with a reason.
 #include "scene_sampling.hpp"
 
-#include <cbostm/error.hpp>
-#include <cbostm/occupancy.hpp>
-#include <cbostm/pose.hpp>
-#include <cbostm/pose_estimator.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/rotation.hpp>
+#include <cbostm/pose/pose_estimator.hpp>
 #include <cbostm/synth/objects.hpp>
 #include <cbostm/synth/render.hpp>
 #include <cbostm/synth/scene.hpp>

@@ -1,8 +1,8 @@
 #include "template_fixtures.hpp"
 
-#include <cbostm/dataset.hpp>
-#include <cbostm/io.hpp>
-#include <cbostm/recorder.hpp>
+#include <cbostm/eval/dataset.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/match/recorder.hpp>
 #include <cbostm/synth/dataset.hpp>
 
 namespace cbostm::test {

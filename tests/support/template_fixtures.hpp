@@ -1,8 +1,8 @@
 #pragma once
 // Templates for tests: hand-set bits for a rule's corner cases, or recorded from a dataset's split
 // as `cboscan record` would.
-#include <cbostm/site.hpp>
-#include <cbostm/template_store.hpp>
+#include <cbostm/match/site.hpp>
+#include <cbostm/match/template_store.hpp>
 
 #include <cstddef>
 #include <cstdint>

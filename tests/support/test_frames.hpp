@@ -1,7 +1,7 @@
 #pragma once
 // Realistic organised frames made in code for the core tests: a pinhole depth camera looking at
 // axis-aligned boxes, with depth noise growing with z^2, random missing returns and dropouts.
-#include <cbostm/frame.hpp>
+#include <cbostm/core/frame.hpp>
 
 #include <Eigen/Geometry>
 #include <random>

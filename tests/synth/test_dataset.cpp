@@ -1,8 +1,8 @@
 // What `write_dataset` leaves on disk: the layout, the truth sidecars, a site file the loader
 // accepts, frames that read back, and the same bytes from the same seed.
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/match/site.hpp>
 #include <cbostm/synth/dataset.hpp>
 #include <cbostm/synth/sensor_model.hpp>
 

@@ -2,9 +2,9 @@
 // in front of the extinguisher is then read `obstructed`; with the area from 0.7 m only the chair's
 // open back was in it, the extinguisher showing through, and some chairs passed for `present`
 // (docs/patrol.md, "The chair in front of the extinguisher").
-#include <cbostm/classifier.hpp>
-#include <cbostm/recorder.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/match/classifier.hpp>
+#include <cbostm/match/recorder.hpp>
+#include <cbostm/match/site.hpp>
 #include <cbostm/synth/world.hpp>
 
 #include "temp_dir.hpp"

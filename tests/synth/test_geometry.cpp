@@ -1,6 +1,6 @@
 // The simulator's geometry against what it was told to build: distances, glass, door angles,
 // truth poses, and the nominal sensor mount.
-#include <cbostm/pose.hpp>
+#include <cbostm/core/rotation.hpp>
 #include <cbostm/synth/render.hpp>
 #include <cbostm/synth/world.hpp>
 

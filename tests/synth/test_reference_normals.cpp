@@ -4,9 +4,9 @@
 // -normal must hit the scene about 2 mm away: that holds only if the normal points out of the
 // solid (a ray starting inside a solid does not hit it). That hidden samples are left out is
 // checked by count only (the chair).
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
-#include <cbostm/pose_reference.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/pose/pose_reference.hpp>
 #include <cbostm/synth/dataset.hpp>
 #include <cbostm/synth/objects.hpp>
 #include <cbostm/synth/reference_models.hpp>

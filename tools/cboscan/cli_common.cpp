@@ -1,7 +1,7 @@
 #include "cli_common.hpp"
 
-#include <cbostm/error.hpp>
-#include <cbostm/pose.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/rotation.hpp>
 
 #include <fmt/core.h>
 
@@ -25,9 +25,8 @@ Eigen::Isometry3d SensorPoseOptions::W_T_S(const cbostm::Site& site, const cbost
     return frame.W_T_S;
   }
   if (robot.empty()) throw cbostm::Error("--base-pose needs --robot: the sensor's pose on the robot comes from the site file");
-  const Eigen::Isometry3d W_T_R = cbostm::pose_from_xyz_rpy_deg({base_pose[0], base_pose[1], base_pose[2]},
-                                                                {base_pose[3], base_pose[4], base_pose[5]});
-  return W_T_R * site.robot(robot).R_T_S;
+  return site.sensor_pose(robot, cbostm::pose_from_xyz_rpy_deg({base_pose[0], base_pose[1], base_pose[2]},
+                                                                {base_pose[3], base_pose[4], base_pose[5]}));
 }
 
 std::filesystem::path templates_dir(const std::string& option, const cbostm::Site& site) {

@@ -1,7 +1,7 @@
 #pragma once
 // What several subcommands share: where the sensor was, where the templates live.
-#include <cbostm/frame.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/core/frame.hpp>
+#include <cbostm/match/site.hpp>
 
 #include <CLI/CLI.hpp>
 

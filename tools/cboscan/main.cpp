@@ -2,7 +2,7 @@
 // or runtime error, 2 wrong usage.
 #include "commands.hpp"
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 #include <cbostm/version.hpp>
 
 #include <fmt/core.h>

@@ -1,9 +1,9 @@
 // cboscan map: read the semantic map a patrol keeps (docs/semantic-map.md).
 #include "commands.hpp"
 
-#include <cbostm/error.hpp>
-#include <cbostm/map_export.hpp>
-#include <cbostm/semantic_map.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/map/map_export.hpp>
+#include <cbostm/map/semantic_map.hpp>
 
 #include <fmt/core.h>
 

@@ -1,9 +1,9 @@
 // cboscan metrics: the chapter 5 tables (or metrics JSON) from any predictions CSV.
 #include "commands.hpp"
 
-#include <cbostm/error.hpp>
-#include <cbostm/metrics.hpp>
-#include <cbostm/site.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/eval/metrics.hpp>
+#include <cbostm/match/site.hpp>
 
 #include <fmt/core.h>
 

@@ -3,9 +3,9 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 
-#include <cbostm/error.hpp>
-#include <cbostm/map_export.hpp>
-#include <cbostm/patrol_runner.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/map/map_export.hpp>
+#include <cbostm/map/patrol_runner.hpp>
 
 #include <fmt/core.h>
 
@@ -126,7 +126,7 @@ class Loop {
     for (const auto& obj : site_.objects)
       if (const auto* m = runner_.classifier().matcher(obj.id)) {
         if (m->scoring_choice())
-          fmt::print(stderr, "cboscan: patrol: {}: score auto: {}\n", obj.id, m->scoring_choice()->summary());
+          fmt::print(stderr, "cboscan: patrol: {}: score auto: {}\n", obj.id, *m->scoring_choice());
         if (m->threshold_outlier()) fmt::print(stderr, "cboscan: patrol: warning: {}\n", *m->threshold_outlier());
       }
   }

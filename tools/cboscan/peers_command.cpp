@@ -1,8 +1,7 @@
 // cboscan peers: cbostm against ESF + nearest neighbour and PointNet on one train/test split.
 #include "commands.hpp"
 
-#include <cbostm/atomic_file.hpp>
-#include <cbostm/metrics.hpp>
+#include <cbostm/eval/metrics.hpp>
 #include <cbostm/peers/compare.hpp>
 
 #include <fmt/core.h>
@@ -40,12 +39,7 @@ void run(const PeersOptions& o) {
   }
   if (o.out.empty()) return;
   const std::filesystem::path out = o.out;
-  std::filesystem::create_directories(out);
-  for (const auto& m : c.methods) cbostm::write_predictions_csv(out / ("predictions-" + m.method + ".csv"), m.predictions);
-  cbostm::write_file_atomically(out / "peers.json", cbostm::peers::peers_json(c) + "\n");
-  std::string md = "# cbostm and its peers\n\nDataset: `" + o.dataset + "`\n\n" + cbostm::peers::peers_markdown(c);
-  for (const auto& m : c.methods) md += "\n## " + m.method + "\n\n```\n" + cbostm::metrics_tables(m.metrics) + "```\n";
-  cbostm::write_file_atomically(out / "peers.md", md);
+  cbostm::peers::write_peer_report(out, c, o.dataset);
   if (!o.json) fmt::print("\nwrote {}/peers.md, peers.json, predictions-<method>.csv\n", out.string());
 }
 

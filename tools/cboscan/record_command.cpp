@@ -2,13 +2,13 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 
-#include <cbostm/classifier.hpp>
-#include <cbostm/error.hpp>
-#include <cbostm/io.hpp>
-#include <cbostm/object_pose.hpp>
-#include <cbostm/occupancy.hpp>
-#include <cbostm/pose.hpp>
-#include <cbostm/recorder.hpp>
+#include <cbostm/match/classifier.hpp>
+#include <cbostm/core/error.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/pose/object_pose.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/rotation.hpp>
+#include <cbostm/match/recorder.hpp>
 
 #include <fmt/core.h>
 
@@ -68,11 +68,11 @@ void run(const RecordOptions& o) {
     cbostm::Template& t = recorded[i];
     const auto file = store.path_for(t);
     if (o.reference) {  // the cloud first, so a template never names a missing file
-      t.reference = std::filesystem::path(file).replace_extension(".reference.pcd");
+      t.reference = cbostm::reference_cloud_file(file);
       cbostm::write_reference_cloud(t.reference, references[i], W_T_O);
     } else if (model) {
       if (model_copy.empty()) {
-        model_copy = std::filesystem::path(file).replace_extension(".model.pcd");
+        model_copy = cbostm::reference_model_file(file);
         cbostm::write_reference_model(model_copy, *model, W_T_O);
       }
       t.reference = model_copy;

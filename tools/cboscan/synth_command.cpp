@@ -2,7 +2,7 @@
 // preview depth images and patrol streams (docs/simulator.md).
 #include "commands.hpp"
 
-#include <cbostm/error.hpp>
+#include <cbostm/core/error.hpp>
 #include <cbostm/synth/dataset.hpp>
 
 #include <fmt/core.h>

@@ -4,7 +4,7 @@
 //   cbostm    templates recorded from train, spatial template matching (as `cboscan eval`)
 //   esf-nn    PCL's ESF descriptor of the cropped area, nearest training frame of the object
 //   pointnet  PointNet classification per object on the cropped area (when built with libtorch)
-#include <cbostm/metrics.hpp>
+#include <cbostm/eval/metrics.hpp>
 #include <cbostm/peers/esf.hpp>
 #include <cbostm/peers/pointnet.hpp>
 
@@ -56,5 +56,9 @@ struct PeerComparison {
 // {"dataset", "train_frames", "test_frames", "skipped_frames", "notes",
 //  "methods": {"<method>": {"frame_ms": {"median", "p90", "mean"}, "train_s", "metrics": <metrics_json>}}}
 [[nodiscard]] std::string peers_json(const PeerComparison& c);
+
+// Writes OUT/peers.md (the table and each method's metrics), OUT/peers.json and
+// OUT/predictions-<method>.csv; `dataset` is named in peers.md.
+void write_peer_report(const std::filesystem::path& out, const PeerComparison& c, const std::string& dataset);
 
 }  // namespace cbostm::peers

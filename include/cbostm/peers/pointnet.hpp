@@ -6,7 +6,7 @@
 // Architecture as in the paper, without the optional T-Nets: a shared MLP 64-64-64-128-1024 over
 // the points (1x1 convolutions, batch norm, ReLU), max pooling to one 1024 feature, then fully
 // connected 512-256-k with batch norm, ReLU and dropout before the last layer.
-#include <cbostm/area.hpp>
+#include <cbostm/core/area.hpp>
 
 #include <Eigen/Core>
 

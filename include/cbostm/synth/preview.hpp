@@ -1,7 +1,7 @@
 #pragma once
 // Depth images a person can look at: an organised frame as a colour-mapped PNG (turbo colour map,
 // blue = near_m, dark red = far_m, black = no return).
-#include <cbostm/frame.hpp>
+#include <cbostm/core/frame.hpp>
 
 #include <cstdint>
 #include <filesystem>

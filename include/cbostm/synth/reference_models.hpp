@@ -2,7 +2,7 @@
 // What pose evaluation needs from the simulator besides the truth: a model cloud of each object that
 // has a truth pose (in the truth's object frame O), and the hinge axis of each door in the world.
 // Built from the same solids the renderer draws (objects.hpp), so the model is exact.
-#include <cbostm/site.hpp>
+#include <cbostm/match/site.hpp>
 #include <cbostm/synth/scene.hpp>
 #include <cbostm/synth/world.hpp>
 

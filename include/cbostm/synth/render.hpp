@@ -2,7 +2,7 @@
 // Rendering a depth frame: ray casting of the scene from the sensor's true pose, then the sensor
 // model (projector shadows, weak returns, thin structures, edge dropouts and flying pixels, random
 // misses, disparity noise and quantisation).
-#include <cbostm/frame.hpp>
+#include <cbostm/core/frame.hpp>
 #include <cbostm/synth/scene.hpp>
 #include <cbostm/synth/sensor_model.hpp>
 

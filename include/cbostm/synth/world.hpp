@@ -6,8 +6,8 @@
 //   World world = standard_world();                     // every object, 3 robots, seed 1
 //   SynthFrame f = render_object_frame(world, {.object = "door_101", .label = "open_45", .seed = 7});
 //   cbostm::write_pcd("x.pcd", f.frame);                // VIEWPOINT = the pose the robot believes
-#include <cbostm/area.hpp>
-#include <cbostm/frame.hpp>
+#include <cbostm/core/area.hpp>
+#include <cbostm/core/frame.hpp>
 #include <cbostm/synth/objects.hpp>
 #include <cbostm/synth/scene.hpp>
 #include <cbostm/synth/sensor_model.hpp>

@@ -1,32 +1,34 @@
-// Classifies one synthetic area against two templates through the installed package.
-#include <cbostm/classifier.hpp>
-#include <cbostm/occupancy.hpp>
+// A robot's program that only knows find_package(cbostm): it inspects a real Kinect frame
+// (PCL's office1.pcd) through the one-call API, with the site and templates of docs/examples/office1.
+//   consumer SITE TEMPLATES FRAME.pcd
+#include <cbostm/inspector.hpp>
+#include <cbostm/io/frame_io.hpp>
 #include <cbostm/version.hpp>
 
 #include <cstdio>
+#include <exception>
 
-int main() {
-  cbostm::ObjectSpec object;
-  object.id = "box_1";
-  object.model = "box";
-  object.area.size = {1.0, 1.0, 1.0};
-  object.grid = {4, 4, 4};
-  object.labels = {"empty", "full"};
-
-  // Points filling the lower half of the area.
-  std::vector<Eigen::Vector3f> points;
-  for (float x = -0.45F; x < 0.5F; x += 0.1F)
-    for (float y = -0.45F; y < 0.5F; y += 0.1F)
-      for (float z = -0.45F; z < 0.0F; z += 0.1F) points.emplace_back(x, y, z);
-
-  const auto occ = cbostm::count_area_occupancy(points, Eigen::Isometry3d::Identity(), object.area, object.grid);
-  cbostm::Template empty, full;
-  empty.object_id = full.object_id = object.id;
-  empty.label = "empty";
-  full.label = "full";
-  empty.bits = cbostm::Signature(object.grid.cells());
-  full.bits = cbostm::signature_from_counts(occ.counts, 1);
-  const auto c = cbostm::classify_signature(full.bits, occ.points_in_area, object, {&empty, &full}, 0.0);
-  std::printf("cbostm %s: %s (score %.2f, %zu points)\n", CBOSTM_VERSION, c.label.c_str(), c.score, c.points);
-  return c.label == "full" && c.score == 1.0 ? 0 : 1;
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: consumer SITE TEMPLATES FRAME\n");
+    return 2;
+  }
+  try {
+    const cbostm::Inspector inspector(argv[1], argv[2]);
+    const cbostm::Frame frame = cbostm::read_frame(argv[3]);
+    // The frame's VIEWPOINT is its sensor pose; a driver's buffer would come in as a FrameView
+    // with the pose from TF.
+    const cbostm::FrameInspection r = inspector.inspect(frame);
+    if (!r.ok()) {
+      std::fprintf(stderr, "consumer: %s\n", r.message.c_str());
+      return 1;
+    }
+    for (const auto& o : r.objects)
+      std::printf("cbostm %s: %s %s (score %.2f, %zu points)\n", CBOSTM_VERSION, o.object_id().c_str(), o.label.c_str(),
+                  o.match.score, o.match.points);
+    return r.objects.size() == 1 && r.objects[0].label == "closed" ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "consumer: %s\n", e.what());
+    return 1;
+  }
 }

@@ -1,0 +1,71 @@
+#pragma once
+// The patrol loop for one frame: inspect it (every object in view, its state and, where one of its
+// templates keeps a reference cloud, its pose: cbostm::Inspector), feed the anomaly detector, and
+// commit the frame, its observations, the alerts and the detector's tracks to the semantic map in
+// one transaction. A frame the map already holds is skipped, so a patrol restarted on the same
+// inputs after a crash counts nothing twice. Memory does not grow with the run: the only state kept
+// is one track per object (and one pose estimator per reference file). Used by `cboscan patrol`
+// (docs/patrol.md).
+#include <cbostm/map/anomaly.hpp>
+#include <cbostm/inspector.hpp>
+#include <cbostm/map/patrol_input.hpp>
+#include <cbostm/map/semantic_map.hpp>
+#include <cbostm/match/site.hpp>
+#include <cbostm/match/template_store.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cbostm {
+
+struct PatrolConfig {
+  std::string default_robot;  // for frames whose sidecar names none
+  LocalClock clock;           // for the `during` windows
+};
+
+struct PatrolOutcome {
+  enum class Status { processed, skipped, already_in_map };
+  Status status = Status::processed;
+  std::string reason;  // why it was skipped
+  std::string robot;
+  std::size_t observations = 0;
+  std::vector<AlertEvent> events;  // committed to the map
+  // Objects with a reference cloud that got no pose in this frame: "OBJECT: no pose: why".
+  std::vector<std::string> no_pose;
+};
+[[nodiscard]] const char* to_string(PatrolOutcome::Status s);
+
+class PatrolRunner {
+ public:
+  // All four must outlive the runner. Restores the detector's tracks from the map.
+  PatrolRunner(const Site& site, TemplateStore& store, SemanticMap& map, PatrolConfig config = {});
+
+  // Re-reads the template store if a file changed (the store's problems() list refused files).
+  // Returns true if it reloaded.
+  bool refresh_templates();
+
+  // Never throws for bad input in the frame (unreadable, nothing in view, unknown robot): the frame is
+  // recorded as skipped with the reason. Throws cbostm::Error when the map cannot be written.
+  PatrolOutcome process(const PatrolFrameInfo& frame);
+  // Records a frame refused before it could be read (e.g. a malformed sidecar).
+  PatrolOutcome skip(const std::filesystem::path& frame, double stamp, const std::string& reason);
+
+  [[nodiscard]] const AnomalyDetector& detector() const { return detector_; }
+  // The classifier of the templates loaded now (its matchers tell how `score: auto` was resolved).
+  [[nodiscard]] const SiteClassifier& classifier() const { return inspector_.classifier(); }
+
+ private:
+  void restore_tracks();  // the detector as the map has it (at start, and after a failed commit)
+  const Site& site_;
+  TemplateStore& store_;
+  SemanticMap& map_;
+  PatrolConfig config_;
+  AnomalyDetector detector_;
+  Inspector inspector_;
+};
+
+// The key the map knows a frame by: its absolute, lexically normal path.
+[[nodiscard]] std::string patrol_frame_key(const std::filesystem::path& frame);
+
+}  // namespace cbostm

@@ -1,0 +1,128 @@
+#pragma once
+// The semantic map: the site's objects, every observation of them and every alert, in one SQLite
+// database (WAL mode, schema version in PRAGMA user_version, migrated forward on open). Each frame's
+// writes go in one transaction, and a frame already committed is known by its path and stamp, so a
+// patrol killed at any moment and restarted on the same inputs counts nothing twice. Schema in
+// docs/semantic-map.md. SQLite stays inside the library.
+#include <cbostm/map/anomaly.hpp>
+#include <cbostm/pose/pose_estimate.hpp>
+#include <cbostm/match/site.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cbostm {
+
+// One frame the patrol took in: processed ("ok") or refused ("skipped", with the reason).
+struct MapFrame {
+  std::int64_t id = 0;
+  std::string path;
+  double stamp = 0.0;  // [s since the Unix epoch]
+  std::string robot;
+  std::string status = "ok";
+  std::string reason;
+};
+
+struct MapObservation {
+  std::int64_t id = 0;
+  std::int64_t frame_id = 0;
+  std::string frame;  // its path
+  double stamp = 0.0;
+  std::string robot;
+  std::string object_id;
+  std::string model;
+  std::string label;
+  std::string state;
+  double score = 0.0;
+  std::string runner_up;  // empty if none
+  double runner_up_score = 0.0;
+  bool rejected = false;
+  std::size_t points = 0;
+  std::string truth;  // the label the frame's truth sidecar gives, empty if none
+  std::optional<PoseEstimate> pose;
+};
+
+struct MapAlert {
+  std::int64_t id = 0;
+  std::string object_id;
+  std::string kind;  // to_string(AnomalyKind)
+  double raised = 0.0;
+  std::string raised_robot;
+  std::string detail;
+  std::optional<double> cleared;  // empty while open
+  std::string cleared_robot;
+  std::string cleared_detail;
+  std::vector<std::int64_t> raised_by;   // observation ids
+  std::vector<std::int64_t> cleared_by;  // observation ids
+};
+
+// The current state of one object of the site.
+struct MapObject {
+  std::string id;
+  std::string model;
+  std::string area;            // "center [x, y, z] size [x, y, z] rpy [r, p, y]"
+  std::string expected_state;  // e.g. "closed during 20:00-07:00"; empty = any
+  std::optional<MapObservation> last;
+  std::vector<MapAlert> open_alerts;
+};
+
+struct MapCounts {
+  std::size_t frames = 0;   // processed
+  std::size_t skipped = 0;  // refused, with a reason
+  std::size_t observations = 0;
+  std::size_t alerts = 0;
+  std::size_t open_alerts = 0;
+};
+
+class SemanticMap {
+ public:
+  static constexpr int kSchemaVersion = 2;
+  enum class Access { read_write, read_only };
+
+  // Opens (read_write: creates) the database and migrates it to kSchemaVersion. Throws
+  // cbostm::Error naming the file for a file that is not a map, or one from a newer schema.
+  explicit SemanticMap(const std::filesystem::path& path, Access access = Access::read_write);
+  ~SemanticMap();
+  SemanticMap(const SemanticMap&) = delete;
+  SemanticMap& operator=(const SemanticMap&) = delete;
+
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+  [[nodiscard]] int schema_version() const;
+
+  // Runs `body` in one transaction: every write in it is committed together, or none is (the
+  // exception is rethrown).
+  void transaction(const std::function<void()>& body);
+
+  // Writes; call them inside transaction().
+  void sync_objects(const Site& site);  // inserts new objects, updates model/area/expected state
+  std::int64_t add_frame(const MapFrame& frame);
+  std::int64_t add_observation(const MapObservation& obs);  // returns its id
+  // A raised event adds an alert; a cleared one closes the open alert of its object and kind.
+  std::int64_t apply(const AlertEvent& event);
+  void save_track(const std::string& object_id, const ObjectTrack& track);
+
+  [[nodiscard]] bool has_frame(const std::string& path, double stamp) const;
+  [[nodiscard]] std::map<std::string, ObjectTrack> load_tracks() const;
+  [[nodiscard]] std::vector<MapObject> objects() const;
+  // Oldest first; limit = 0: all, else the newest `limit`.
+  [[nodiscard]] std::vector<MapObservation> history(const std::string& object_id, std::size_t limit = 0) const;
+  [[nodiscard]] std::vector<MapAlert> alerts(bool open_only = false, const std::string& object_id = {}) const;
+  // Every observation in time order, one at a time (the map may hold millions).
+  void for_each_observation(const std::function<void(const MapObservation&)>& f) const;
+  [[nodiscard]] std::vector<MapFrame> skipped_frames() const;
+  [[nodiscard]] MapCounts counts() const;
+
+  struct Db;  // the SQLite connection and prepared statements
+
+ private:
+  std::filesystem::path path_;
+  std::unique_ptr<Db> db_;
+};
+
+}  // namespace cbostm

@@ -1,0 +1,54 @@
+#pragma once
+// One object's matching, worked out once from its templates.
+#include <cbostm/core/frame_view.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/match/classification.hpp>
+#include <cbostm/match/rejection.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cbostm {
+
+// Everything one object needs to be classified, worked out once from its templates: the score
+// (`auto` resolved by choose_scoring), the reject threshold in force and, for the discriminative
+// score, the voxel weights.
+class ObjectMatcher {
+ public:
+  ObjectMatcher(const ObjectSpec& object, std::vector<const Template*> templates);
+
+  [[nodiscard]] Classification classify(const Signature& signature, std::size_t points) const;
+  // With the shift search, from the half-cell counts of the area (whatever the site says).
+  [[nodiscard]] Classification classify(const HalfCellOccupancy& half) const;
+  // Registers, crops, voxelises and classifies in one go; searches shifts when the object's
+  // shift_search is on.
+  [[nodiscard]] Classification classify(const FrameView& frame, const Eigen::Isometry3d& W_T_S) const;
+
+  // The object as the site gives it, but with `scoring` resolved (never Scoring::automatic).
+  [[nodiscard]] const ObjectSpec& object() const { return object_; }
+  // How `score: auto` was resolved, e.g. "jaccard (leave-one-out 16 of 20 right, agreement 14)";
+  // nullopt when the site names the score.
+  [[nodiscard]] const std::optional<std::string>& scoring_choice() const { return choice_; }
+  [[nodiscard]] const std::vector<const Template*>& templates() const { return templates_; }
+  // The reject threshold in force for a best match of each label (ObjectSpec::labels order).
+  [[nodiscard]] const LabelThresholds& thresholds() const { return thresholds_; }
+  // True when reject_below is auto but no label (or, per label, a listed label) has two templates,
+  // so nothing (of it) is rejected.
+  [[nodiscard]] bool auto_threshold_unavailable() const { return auto_unavailable_; }
+  // See auto_threshold_outlier (reject_below: auto only).
+  [[nodiscard]] const std::optional<std::string>& threshold_outlier() const { return threshold_outlier_; }
+
+ private:
+  ObjectSpec object_;
+  std::optional<std::string> choice_;
+  std::vector<const Template*> templates_;
+  VoxelWeights weights_;
+  LabelThresholds thresholds_;
+  bool thresholds_shifted_ = false;  // worked out from shifted template matches (every template has its reads)
+  double shift_penalty_ = 0.0;       // per half cell, in the score's units
+  bool auto_unavailable_ = false;
+  std::optional<std::string> threshold_outlier_;
+};
+
+}  // namespace cbostm

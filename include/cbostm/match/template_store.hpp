@@ -1,0 +1,73 @@
+#pragma once
+// Recorded templates: one human-readable YAML file each, in a directory. Format in docs/templates.md.
+#include <cbostm/core/area.hpp>
+#include <cbostm/core/signature.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace cbostm {
+
+struct Site;
+struct ObjectSpec;
+
+struct Template {
+  std::string object_id;
+  std::string label;
+  std::string robot;  // empty when not recorded by a named robot
+  GridShape grid;
+  std::string fingerprint;  // area_fingerprint() of the object when recorded
+  std::string source;       // frame it was recorded from
+  std::string recorded_at;  // ISO 8601, UTC
+  std::size_t points = 0;   // points in the area when recorded
+  Signature bits;
+  // The area as the frame showed it moved by search_shifts()[1..] half cells, in that order (see
+  // occupancy.hpp): what the shift search would have read, so that the `auto` threshold can be
+  // worked out from shifted matches as frames are scored. Empty in templates recorded without it.
+  std::vector<Signature> shifted;
+  // Optional reference cloud of the object for pose estimation: a PCD of the cropped points in the
+  // world frame, stored beside the template file (relative path in the file, absolute here).
+  std::filesystem::path reference;
+  std::filesystem::path file;  // where it is stored (empty until stored)
+};
+
+[[nodiscard]] Template read_template_file(const std::filesystem::path& path);
+// Atomic: written beside the target, then renamed over it.
+void write_template_file(const std::filesystem::path& path, const Template& t);
+// Throws cbostm::Error when `t` does not belong to `object` as the site file describes it now.
+void check_template_against(const Template& t, const ObjectSpec& object, const std::filesystem::path& site_path);
+
+class TemplateStore {
+ public:
+  enum class OnBadFile { fail, skip };  // skip: refused files are listed in problems()
+
+  explicit TemplateStore(std::filesystem::path dir, OnBadFile on_bad = OnBadFile::fail);
+
+  // Re-reads the directory when a file was added, removed or changed since the last call
+  // (so templates can be recorded while a long run goes on). Returns true if it reloaded.
+  bool refresh(const Site& site);
+
+  [[nodiscard]] std::vector<const Template*> for_object(const std::string& object_id) const;
+  [[nodiscard]] std::vector<const Template*> for_all() const;
+  [[nodiscard]] const std::vector<Template>& all() const { return templates_; }
+  [[nodiscard]] const std::vector<std::string>& problems() const { return problems_; }
+  [[nodiscard]] const std::filesystem::path& dir() const { return dir_; }
+
+  // Stores a new template under dir/<object>/ and returns its file; the store sees it on the next refresh().
+  std::filesystem::path add(const Template& t) const;
+  // The file add() would store `t` in (a name that sorts by time and does not collide).
+  [[nodiscard]] std::filesystem::path path_for(const Template& t) const;
+
+ private:
+  std::filesystem::path dir_;
+  OnBadFile on_bad_;
+  std::map<std::filesystem::path, std::pair<std::uintmax_t, std::int64_t>> seen_;  // size, mtime
+  std::vector<Template> templates_;
+  std::vector<std::string> problems_;
+  bool loaded_ = false;
+};
+
+}  // namespace cbostm

@@ -1,0 +1,153 @@
+#include <cbostm/eval/evaluation.hpp>
+
+#include <cbostm/core/error.hpp>
+#include <cbostm/eval/dataset.hpp>
+#include <cbostm/eval/pose_truth.hpp>
+#include <cbostm/inspector.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/match/recorder.hpp>
+
+#include "util/atomic_file.hpp"
+#include "util/parallel_for.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <map>
+#include <mutex>
+#include <thread>
+
+namespace cbostm {
+namespace {
+
+std::string relative_to(const std::filesystem::path& p, const std::filesystem::path& base) {
+  return std::filesystem::relative(p, base).generic_string();
+}
+
+// Reports items to `progress` one thread at a time.
+class ProgressGuard {
+ public:
+  ProgressGuard(const EvaluationProgress& p, std::string_view phase, std::size_t total) : p_(p) {
+    if (p_.begin) p_.begin(phase, total);
+  }
+  ~ProgressGuard() {
+    if (p_.end) p_.end();
+  }
+  ProgressGuard(const ProgressGuard&) = delete;
+  ProgressGuard& operator=(const ProgressGuard&) = delete;
+  void item(std::string_view name) {
+    if (!p_.item) return;
+    const std::lock_guard lock(mutex_);
+    p_.item(name);
+  }
+
+ private:
+  const EvaluationProgress& p_;
+  std::mutex mutex_;
+};
+
+std::vector<Template> record_train_split(const std::filesystem::path& dataset, const Site& site,
+                                         const EvaluationOptions& options, unsigned jobs) {
+  const auto train = list_split(dataset, "train", site);
+  if (train.empty()) throw Error(fmt::format("{}: no frames under train/ and no template store given", dataset.string()));
+  std::vector<Template> templates(train.size());
+  ProgressGuard progress(options.progress, "recording", train.size());
+  util::parallel_for(train.size(), jobs, [&](std::size_t i) {
+    const Frame frame = read_frame(train[i].file);
+    templates[i] = record_template(frame, frame.W_T_S, site.object(train[i].object_id), train[i].label, "",
+                                   options.recorded_at);
+    templates[i].source = relative_to(train[i].file, dataset);
+    progress.item(templates[i].source);
+  });
+  attach_dataset_references(dataset, templates);
+  return templates;
+}
+
+}  // namespace
+
+Evaluation evaluate_dataset(const std::filesystem::path& dataset, const EvaluationOptions& options) {
+  const Site site = load_site(dataset / "site.yaml");
+  const unsigned jobs = options.jobs ? options.jobs : std::max(1U, std::thread::hardware_concurrency());
+  const auto test = list_split(dataset, "test", site);
+  if (test.empty()) throw Error(fmt::format("{}: no frames under test/<object>/<label>/", dataset.string()));
+
+  Evaluation ev;
+  if (options.templates) {
+    TemplateStore store(*options.templates);
+    store.refresh(site);
+    ev.templates = store.all();
+  } else {
+    ev.templates = record_train_split(dataset, site, options, jobs);
+    ev.recorded = true;
+  }
+  const Inspector inspector(site, ev.templates);
+  for (const auto& obj : site.objects) {
+    const ObjectMatcher* m = inspector.classifier().matcher(obj.id);
+    if (!m) continue;
+    if (m->scoring_choice()) ev.scoring.push_back(fmt::format("{}: score auto: {}", obj.id, *m->scoring_choice()));
+    if (m->threshold_outlier()) ev.warnings.push_back(*m->threshold_outlier());
+    if (m->auto_threshold_unavailable())
+      ev.warnings.push_back(
+          fmt::format("{}: reject_below auto needs two templates of a label; no rejection there", obj.id));
+  }
+  for (const auto& item : test)
+    if (!inspector.classifier().matcher(item.object_id))
+      throw Error(fmt::format("{}: no templates for object {}", dataset.string(), item.object_id));
+
+  ev.predictions.resize(test.size());
+  std::vector<std::optional<PoseObservation>> pose_of(test.size());
+  {
+    ProgressGuard progress(options.progress, "classifying", test.size());
+    util::parallel_for(test.size(), jobs, [&](std::size_t i) {
+      const ObjectSpec& obj = site.object(test[i].object_id);
+      const Frame frame = read_frame(test[i].file);
+      // Poses are scored where the truth has one (or an angle); with --sensor-truth they are fitted
+      // from the true sensor pose.
+      const auto& mine = inspector.classifier().matcher(obj.id)->templates();
+      const bool posed = std::any_of(mine.begin(), mine.end(), [](const Template* t) { return !t->reference.empty(); });
+      const PoseTruth truth = posed ? read_pose_truth(truth_sidecar_of(test[i].file)) : PoseTruth{};
+      InspectOptions how;
+      how.object = obj.id;
+      if (options.sensor_truth && truth.W_T_S) how.pose_W_T_S = *truth.W_T_S;
+      const FrameInspection r = inspector.inspect(frame, frame.W_T_S, how);
+      const ObjectInspection& o = r.objects.front();  // the one object asked for, always classified
+      Prediction& p = ev.predictions[i];
+      p = {relative_to(test[i].file, dataset), obj.id, obj.model, test[i].label, o.label, o.match.score};
+      if (posed && !truth.empty()) {
+        const PoseEstimate* est = o.pose ? &*o.pose : nullptr;
+        // The estimate carries the symmetries ObjectPoser found in its reference when it loaded it.
+        PoseObservation seen = score_pose(truth, est, o.pose_reason,
+                                          est ? est->symmetries : std::vector<Eigen::Isometry3d>{});
+        seen.file = p.file;
+        seen.object = obj.id;
+        seen.model = obj.model;
+        pose_of[i] = std::move(seen);
+      }
+      progress.item(p.file);
+    });
+  }
+  for (auto& o : pose_of)
+    if (o) ev.poses.push_back(std::move(*o));
+
+  std::map<std::string, std::vector<std::string>> label_order;
+  for (const auto& obj : site.objects) {
+    auto& labels = label_order[obj.model];
+    for (const auto& l : obj.labels)
+      if (std::find(labels.begin(), labels.end(), l) == labels.end()) labels.push_back(l);
+  }
+  ev.report = compute_metrics(ev.predictions, label_order);
+  ev.report.pose = compute_pose_metrics(ev.poses);
+  return ev;
+}
+
+void write_evaluation(const std::filesystem::path& out, const Evaluation& ev, const ReportContext& context) {
+  if (ev.recorded) {
+    const TemplateStore store(out / "templates");
+    for (const auto& t : ev.templates) (void)store.add(t);
+  }
+  write_predictions_csv(out / "predictions.csv", ev.predictions, ev.poses);
+  write_file_atomically(out / "metrics.json", metrics_json(ev.report) + "\n");
+  write_report(out, ev.report, context);
+}
+
+}  // namespace cbostm

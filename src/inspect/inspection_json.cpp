@@ -1,0 +1,40 @@
+#include <cbostm/inspector.hpp>
+
+#include <cbostm/core/rotation.hpp>
+
+#include "util/json.hpp"
+
+namespace cbostm {
+
+std::string inspection_json(const ObjectInspection& o, std::string_view file) {
+  const Classification& c = o.match;
+  JsonWriter w;
+  w.begin_object();
+  w.key("file").value(file);
+  w.key("object").value(c.object_id);
+  w.key("model").value(c.model);
+  w.key("label").value(o.label);
+  w.key("score").value(c.score);
+  if (c.runner_up.empty()) w.key("runner_up").null();
+  else w.key("runner_up").value(c.runner_up);
+  w.key("runner_up_score").value(c.runner_up_score);
+  w.key("points").value(c.points);
+  w.key("best_match").value(c.best_match);
+  w.key("rejected").value(c.rejected);
+  w.key("threshold").value(c.threshold);
+  if (o.pose) {
+    const Eigen::Vector3d xyz = o.pose->W_T_O.translation();
+    const Eigen::Vector3d rpy = rpy_deg_from_rotation(o.pose->W_T_O.linear());
+    w.key("pose").begin_object();
+    w.key("xyz").begin_array().value(xyz.x()).value(xyz.y()).value(xyz.z()).end_array();
+    w.key("rpy").begin_array().value(rpy.x()).value(rpy.y()).value(rpy.z()).end_array();
+    w.key("fitness").value(o.pose->fitness);
+    w.end_object();
+    if (o.pose->angle_deg) w.key("angle").value(*o.pose->angle_deg);
+  }
+  w.key("label_from").value(o.label_from_angle ? "angle" : "templates");
+  w.end_object();
+  return w.str();
+}
+
+}  // namespace cbostm

@@ -1,0 +1,246 @@
+#include <cbostm/match/template_store.hpp>
+
+#include <cbostm/core/error.hpp>
+#include <cbostm/core/occupancy.hpp>
+#include <cbostm/match/site.hpp>
+
+#include "util/atomic_file.hpp"
+#include "match/yaml_util.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+
+namespace cbostm {
+namespace {
+
+constexpr std::string_view kFormat = "cbostm-template/1";
+
+std::string format_bits(const Signature& bits, const GridShape& g, std::string_view indent = "  ") {
+  std::string out;
+  for (int z = 0; z < g.nz; ++z) {
+    out += indent;
+    out += "- \"";
+    for (int y = 0; y < g.ny; ++y) {
+      if (y > 0) out += ' ';
+      for (int x = 0; x < g.nx; ++x) out += bits.test(g.index(x, y, z)) ? '1' : '0';
+    }
+    out += "\"\n";
+  }
+  return out;
+}
+
+Signature parse_bits(const yaml::Reader& r, const YAML::Node& node, const GridShape& g) {
+  if (!node.IsSequence() || node.size() != static_cast<std::size_t>(g.nz))
+    r.fail(node, "bits", fmt::format("expected {} layers (one per z), found {}", g.nz, node.IsSequence() ? node.size() : 0));
+  Signature s(g.cells());
+  for (int z = 0; z < g.nz; ++z) {
+    const YAML::Node layer = node[static_cast<std::size_t>(z)];
+    const std::string text = r.as_string(layer, "bits");
+    const std::size_t expected = static_cast<std::size_t>(g.ny) * (g.nx + 1) - 1;
+    if (text.size() != expected)
+      r.fail(layer, "bits", fmt::format("layer z={} must be {} rows of {} digits separated by spaces", z, g.ny, g.nx));
+    for (int y = 0; y < g.ny; ++y) {
+      for (int x = 0; x < g.nx; ++x) {
+        const char c = text[static_cast<std::size_t>(y) * (g.nx + 1) + x];
+        if (c != '0' && c != '1') r.fail(layer, "bits", fmt::format("layer z={}: '{}' is not 0 or 1", z, c));
+        if (c == '1') s.set(g.index(x, y, z));
+      }
+      if (y + 1 < g.ny && text[static_cast<std::size_t>(y) * (g.nx + 1) + g.nx] != ' ')
+        r.fail(layer, "bits", fmt::format("layer z={}: rows must be separated by one space", z));
+    }
+  }
+  return s;
+}
+
+std::int64_t mtime_of(const std::filesystem::directory_entry& e) {
+  std::error_code ec;
+  const auto t = e.last_write_time(ec);
+  return ec ? 0 : static_cast<std::int64_t>(t.time_since_epoch().count());
+}
+
+bool is_template_file(const std::filesystem::path& p) {
+  const std::string name = p.filename().string();
+  return p.extension() == ".yaml" && !name.empty() && name[0] != '.' && name.find(".tmp.") == std::string::npos;
+}
+
+}  // namespace
+
+Template read_template_file(const std::filesystem::path& path) {
+  const YAML::Node root = yaml::load_file(path);
+  const yaml::Reader r(path);
+  if (!root.IsDefined() || root.IsNull()) throw Error(fmt::format("{}: the template file is empty", path.string()));
+  r.expect_map(root, "template", {"format", "object", "label", "robot", "grid", "fingerprint", "source", "recorded_at",
+                                  "points", "occupied", "bits", "shifted", "reference"});
+  if (const std::string f = r.string(root, "format"); f != kFormat)
+    r.fail(root["format"], "format", fmt::format("'{}' is not {} (re-record the template)", f, kFormat));
+  Template t;
+  t.file = path;
+  t.object_id = r.string(root, "object");
+  t.label = r.string(root, "label");
+  if (root["robot"].IsDefined() && !root["robot"].IsNull()) t.robot = r.string(root, "robot");
+  const YAML::Node grid = r.required(root, "grid");
+  if (!grid.IsSequence() || grid.size() != 3) r.fail(grid, "grid", "expected [nx, ny, nz]");
+  long n[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    n[i] = r.as_integer(grid[i], "grid");
+    if (n[i] < 1 || n[i] > 1024) r.fail(grid[i], "grid", "each count must be in 1..1024");
+  }
+  t.grid = {static_cast<int>(n[0]), static_cast<int>(n[1]), static_cast<int>(n[2])};
+  t.fingerprint = r.string(root, "fingerprint");
+  if (root["source"].IsDefined()) t.source = r.string(root, "source");
+  if (root["recorded_at"].IsDefined()) t.recorded_at = r.string(root, "recorded_at");
+  if (root["points"].IsDefined()) {
+    const long p = r.integer(root, "points");
+    if (p < 0) r.fail(root["points"], "points", "must be >= 0");
+    t.points = static_cast<std::size_t>(p);
+  }
+  t.bits = parse_bits(r, r.required(root, "bits"), t.grid);
+  if (const YAML::Node sh = root["shifted"]; sh.IsDefined()) {
+    const auto& shifts = search_shifts();
+    if (!sh.IsSequence() || sh.size() + 1 != shifts.size())
+      r.fail(sh, "shifted", fmt::format("expected the {} shifts of the shift search", shifts.size() - 1));
+    for (std::size_t i = 0; i < sh.size(); ++i) {
+      r.expect_map(sh[i], "shifted", {"shift", "bits"});
+      const YAML::Node at = r.required(sh[i], "shift");
+      const Eigen::Vector3i& want = shifts[i + 1];
+      if (!at.IsSequence() || at.size() != 2 || r.as_integer(at[0], "shifted.shift") != want.x() ||
+          r.as_integer(at[1], "shifted.shift") != want.y())
+        r.fail(at, "shifted.shift", fmt::format("entry {} must be [{}, {}]", i + 1, want.x(), want.y()));
+      t.shifted.push_back(parse_bits(r, r.required(sh[i], "bits"), t.grid));
+    }
+  }
+  if (root["reference"].IsDefined()) {
+    const std::filesystem::path ref = r.string(root, "reference");
+    t.reference = ref.is_absolute() ? ref : path.parent_path() / ref;
+  }
+  if (root["occupied"].IsDefined() && static_cast<std::size_t>(r.integer(root, "occupied")) != t.bits.count())
+    r.fail(root["occupied"], "occupied", fmt::format("says {} but bits hold {} occupied cells (file damaged?)",
+                                                     r.integer(root, "occupied"), t.bits.count()));
+  return t;
+}
+
+void write_template_file(const std::filesystem::path& path, const Template& t) {
+  if (t.bits.size() != t.grid.cells())
+    throw Error(fmt::format("{}: template has {} bits for a {}x{}x{} grid", path.string(), t.bits.size(), t.grid.nx,
+                            t.grid.ny, t.grid.nz));
+  std::string text;
+  text += "# cbostm template: the occupancy signature of one recorded frame (docs/templates.md)\n";
+  text += fmt::format("format: {}\n", kFormat);
+  text += fmt::format("object: \"{}\"\nlabel: \"{}\"\n", t.object_id, t.label);
+  if (!t.robot.empty()) text += fmt::format("robot: \"{}\"\n", t.robot);
+  text += fmt::format("grid: [{}, {}, {}]\n", t.grid.nx, t.grid.ny, t.grid.nz);
+  text += fmt::format("fingerprint: \"{}\"\n", t.fingerprint);
+  std::string source = t.source;
+  std::replace(source.begin(), source.end(), '"', '\'');
+  text += fmt::format("source: \"{}\"\nrecorded_at: \"{}\"\n", source, t.recorded_at);
+  text += fmt::format("points: {}\noccupied: {}\n", t.points, t.bits.count());
+  if (!t.reference.empty()) {
+    const auto rel = t.reference.parent_path() == path.parent_path() ? t.reference.filename() : t.reference;
+    text += fmt::format("reference: \"{}\"\n", rel.string());
+  }
+  text += "# one line per z layer, bottom first; in each, rows y = 0.. separated by spaces, x from left to right\n";
+  text += "bits:\n" + format_bits(t.bits, t.grid);
+  if (!t.shifted.empty()) {
+    const auto& shifts = search_shifts();
+    if (t.shifted.size() + 1 != shifts.size())
+      throw Error(fmt::format("{}: template has {} shifted signatures, not {}", path.string(), t.shifted.size(),
+                              shifts.size() - 1));
+    text += "# the same area moved by [x, y] half cells, as the shift search reads it\nshifted:\n";
+    for (std::size_t i = 0; i < t.shifted.size(); ++i) {
+      if (t.shifted[i].size() != t.grid.cells())
+        throw Error(fmt::format("{}: shifted signature {} has {} bits", path.string(), i + 1, t.shifted[i].size()));
+      text += fmt::format("  - shift: [{}, {}]\n    bits:\n", shifts[i + 1].x(), shifts[i + 1].y());
+      text += format_bits(t.shifted[i], t.grid, "      ");
+    }
+  }
+  write_file_atomically(path, text);
+}
+
+void check_template_against(const Template& t, const ObjectSpec& o, const std::filesystem::path& site_path) {
+  const std::string where = t.file.empty() ? std::string("template") : t.file.string();
+  if (t.object_id != o.id)
+    throw Error(fmt::format("{}: object: recorded for '{}', not '{}'", where, t.object_id, o.id));
+  if (!o.has_label(t.label))
+    throw Error(fmt::format("{}: label: '{}' is not a label of {} in {}", where, t.label, o.id, site_path.string()));
+  if (t.grid != o.grid)
+    throw Error(fmt::format("{}: grid: recorded on a {}x{}x{} grid, but {} in {} has {}x{}x{}; re-record it", where,
+                            t.grid.nx, t.grid.ny, t.grid.nz, o.id, site_path.string(), o.grid.nx, o.grid.ny, o.grid.nz));
+  if (t.fingerprint != area_fingerprint(o))
+    throw Error(fmt::format("{}: fingerprint: the area or min_points of {} changed in {} since it was recorded; "
+                            "re-record it",
+                            where, o.id, site_path.string()));
+}
+
+TemplateStore::TemplateStore(std::filesystem::path dir, OnBadFile on_bad) : dir_(std::move(dir)), on_bad_(on_bad) {}
+
+bool TemplateStore::refresh(const Site& site) {
+  std::map<std::filesystem::path, std::pair<std::uintmax_t, std::int64_t>> now;
+  std::error_code ec;
+  if (std::filesystem::is_directory(dir_, ec)) {
+    for (auto it = std::filesystem::recursive_directory_iterator(dir_, ec);
+         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+      if (!it->is_regular_file(ec) || !is_template_file(it->path())) continue;
+      now[it->path()] = {it->file_size(ec), mtime_of(*it)};
+    }
+  } else if (std::filesystem::exists(dir_, ec)) {
+    throw Error(fmt::format("{}: the template store must be a directory", dir_.string()));
+  }
+  if (loaded_ && now == seen_) return false;
+
+  std::vector<Template> loaded;
+  std::vector<std::string> problems;
+  for (const auto& entry : now) {
+    const std::filesystem::path& file = entry.first;
+    try {
+      Template t = read_template_file(file);
+      const ObjectSpec* o = site.find_object(t.object_id);
+      if (!o)
+        throw Error(fmt::format("{}: object: '{}' is not in {}", file.string(), t.object_id, site.path.string()));
+      check_template_against(t, *o, site.path);
+      loaded.push_back(std::move(t));
+    } catch (const Error& e) {
+      if (on_bad_ == OnBadFile::fail) throw;
+      problems.emplace_back(e.what());
+    }
+  }
+  templates_ = std::move(loaded);
+  problems_ = std::move(problems);
+  seen_ = std::move(now);
+  loaded_ = true;
+  return true;
+}
+
+std::vector<const Template*> TemplateStore::for_all() const {
+  std::vector<const Template*> out;
+  out.reserve(templates_.size());
+  for (const auto& t : templates_) out.push_back(&t);
+  return out;
+}
+
+std::vector<const Template*> TemplateStore::for_object(const std::string& object_id) const {
+  std::vector<const Template*> out;
+  for (const auto& t : templates_)
+    if (t.object_id == object_id) out.push_back(&t);
+  return out;
+}
+
+std::filesystem::path TemplateStore::add(const Template& t) const {
+  const std::filesystem::path path = path_for(t);
+  write_template_file(path, t);
+  return path;
+}
+
+std::filesystem::path TemplateStore::path_for(const Template& t) const {
+  // A name that sorts by time and cannot collide with another recording of the same second.
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now).count();
+  std::string stem = std::filesystem::path(t.source).stem().string();
+  std::replace_if(stem.begin(), stem.end(), [](char c) { return !(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'); }, '_');
+  if (stem.size() > 40) stem.resize(40);
+  return dir_ / t.object_id / fmt::format("{}__{}__{:x}.yaml", t.label, stem.empty() ? "frame" : stem, ns);
+}
+
+}  // namespace cbostm
