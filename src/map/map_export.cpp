@@ -108,7 +108,7 @@ MapExportFormat map_export_format_from_string(std::string_view name) {
   if (name == "json") return MapExportFormat::json;
   if (name == "yaml") return MapExportFormat::yaml;
   if (name == "csv") return MapExportFormat::csv;
-  throw Error(fmt::format("--format: '{}' is not json, yaml or csv", name));
+  throw Error(fmt::format("export format '{}' is not json, yaml or csv", name));
 }
 
 std::string iso8601_utc(double unix_seconds) {

@@ -98,7 +98,7 @@ void migrate(sqlite3* db, const std::filesystem::path& file) {
   try {
     const int from = user_version(db, file);
     if (from > latest_schema_version())
-      throw Error(fmt::format("{}: map schema version {} is newer than this cboscan knows ({}); use a newer cboscan",
+      throw Error(fmt::format("{}: map schema version {} is newer than this cbostm knows ({}); use a newer cbostm",
                               file.string(), from, latest_schema_version()));
     if (from == 0) {
       // Version 0 is an empty database; anything else in it means it is not ours.

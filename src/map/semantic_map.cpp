@@ -134,10 +134,10 @@ SemanticMap::SemanticMap(const std::filesystem::path& path, Access access) : pat
       const int v = map_detail::user_version(db_->conn, path);
       if (v == 0) throw Error(fmt::format("{}: not a semantic map (no schema version)", path.string()));
       if (v > map_detail::latest_schema_version())
-        throw Error(fmt::format("{}: map schema version {} is newer than this cboscan knows ({})", path.string(), v,
+        throw Error(fmt::format("{}: map schema version {} is newer than this cbostm knows ({})", path.string(), v,
                                 map_detail::latest_schema_version()));
       if (v < map_detail::latest_schema_version())
-        throw Error(fmt::format("{}: map schema version {} is older than {}; `cboscan patrol` on it migrates it",
+        throw Error(fmt::format("{}: map schema version {} is older than {}; opening it for writing (a patrol) migrates it",
                                 path.string(), v, map_detail::latest_schema_version()));
   }
 }

@@ -21,12 +21,12 @@ namespace detail {
 
 void prepare_output(const std::filesystem::path& out, bool force) {
   namespace fs = std::filesystem;
-  if (out.empty()) throw Error("synth: --out: no output directory given");
+  if (out.empty()) throw Error("synth: no output directory given");
   std::error_code ec;
   if (fs::exists(out, ec)) {
     if (!fs::is_directory(out, ec)) throw Error(fmt::format("{}: exists and is not a directory", out.string()));
     if (!fs::is_empty(out, ec) && !force)
-      throw Error(fmt::format("{}: directory is not empty (use --force to write into it)", out.string()));
+      throw Error(fmt::format("{}: directory is not empty, and writing into it was not asked for (force)", out.string()));
   }
   fs::create_directories(out, ec);
   if (ec) throw Error(fmt::format("{}: cannot create directory: {}", out.string(), ec.message()));
@@ -90,8 +90,8 @@ void write_references(const std::filesystem::path& out, const World& world) {
 }  // namespace detail
 
 DatasetSummary write_dataset(const DatasetOptions& o) {
-  if (o.train < 0 || o.train > 100000) throw Error(fmt::format("synth: --train: {} is not in 0..100000", o.train));
-  if (o.test < 0 || o.test > 100000) throw Error(fmt::format("synth: --test: {} is not in 0..100000", o.test));
+  if (o.train < 0 || o.train > 100000) throw Error(fmt::format("synth: train: {} frames per label is not in 0..100000", o.train));
+  if (o.test < 0 || o.test > 100000) throw Error(fmt::format("synth: test: {} frames per label is not in 0..100000", o.test));
   o.sensor.validate();
   const World world = standard_world(o.scenes, o.robots, o.seed, o.noise);
   detail::prepare_output(o.out, o.force);

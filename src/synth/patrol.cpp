@@ -43,9 +43,9 @@ const ObjectState& state_at(const Timeline& timeline, double t) {
 }  // namespace
 
 PatrolSummary write_patrol(const PatrolOptions& o) {
-  if (!(o.hours > 0.0) || o.hours > 1000.0) throw Error(fmt::format("synth: --hours: {} is not in (0, 1000]", o.hours));
-  if (!(o.visit_seconds >= 1.0)) throw Error(fmt::format("synth: --visit-seconds: {} is below 1", o.visit_seconds));
-  if (o.train < 0 || o.train > 100000) throw Error(fmt::format("synth: --train: {} is not in 0..100000", o.train));
+  if (!(o.hours > 0.0) || o.hours > 1000.0) throw Error(fmt::format("synth: hours: {} is not in (0, 1000]", o.hours));
+  if (!(o.visit_seconds >= 1.0)) throw Error(fmt::format("synth: visit_seconds: {} is below 1", o.visit_seconds));
+  if (o.train < 0 || o.train > 100000) throw Error(fmt::format("synth: train: {} frames per label is not in 0..100000", o.train));
   o.sensor.validate();
   const World world = standard_world(o.scenes, o.robots, o.seed, o.noise);
   detail::prepare_output(o.out, o.force);

@@ -8,6 +8,7 @@ cbostm_add_test(test_core
 )
 cbostm_add_test(test_occupancy_dispatch test_occupancy_dispatch.cpp)
 cbostm_add_test(test_frame_view test_frame_view.cpp)
+cbostm_add_test(test_inspector test_inspector.cpp)
 cbostm_add_test(test_shift_search test_shift_search.cpp)
 cbostm_add_test(test_scoring_choice test_scoring_choice.cpp)
 cbostm_add_test(test_reject_per_label test_reject_per_label.cpp)

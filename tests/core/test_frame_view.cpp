@@ -54,7 +54,7 @@ void expect_same_counts(const cbostm::AreaOccupancy& a, const cbostm::AreaOccupa
 
 TEST(FrameView, EveryLayoutCountsWhatTheFrameCounts) {
   const cbostm::Frame f = scene();
-  const cbostm::AreaBox area{{2.8, 0.0, 1.0}, {0.0, 0.0, 0.0}, {1.0, 2.0, 2.2}};
+  const cbostm::AreaBox area{{2.8, 0.0, 1.0}, {1.0, 2.0, 2.2}};
   const cbostm::GridShape grid{5, 10, 11};
   const auto packed = cbostm::count_area_occupancy(f, f.W_T_S, area, grid);
   ASSERT_GT(packed.points_in_area, 500U);
