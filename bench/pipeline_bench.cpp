@@ -8,9 +8,12 @@
 //   cbostm_classify    the whole classify of one object (SiteClassifier::classify, only = door)
 //   cbostm_classify_6  classify of all six objects of the site from one frame
 //   cbostm_inspect     the one-frame API on the owning Frame (Inspector::inspect, only = door)
-//   cbostm_inspect_view_pcl          the same from a FrameView over pcl::PointCloud<PointXYZ>'s memory
-//   cbostm_inspect_view_pointcloud2  the same from a FrameView over a PointCloud2-like buffer:
-//                      32-byte points, fields rgb z _ x y, 16 bytes of padding after every row
+//   cbostm_inspect_view_pcl       the same from a FrameView over pcl::PointCloud<PointXYZ>'s memory
+//   cbostm_inspect_view_xyzrgb    ... over a ROS depth driver's XYZRGB PointCloud2 (32-byte points:
+//                                 x y z at 0, 4, 8, rgb at 16)
+//   cbostm_inspect_view_shuffled  ... over a PointCloud2 with its fields out of order (rgb z _ x y)
+//                                 and 16 bytes of padding after every row: the gather loop
+//   read_once_pcl      the limit for a PCL cloud: read every point of it once
 //   lazy_rows          an alternative inner loop for the same signature (see below)
 //   pcl_*              transformPointCloud / CropBox / VoxelGrid, then the same bits and matching
 //
@@ -56,8 +59,8 @@ struct Fixture {
   std::unique_ptr<cbostm::Inspector> inspector;
   cbostm::Frame frame;
   pcl::PointCloud<pcl::PointXYZ> cloud;  // the same frame as a PCL user holds it
-  std::vector<std::byte> cloud2;         // and as a ROS driver's PointCloud2 data
-  static constexpr std::size_t kStep2 = 32, kRowPad2 = 16, kX2 = 12, kY2 = 16, kZ2 = 4;
+  std::vector<std::byte> xyzrgb;         // and as the data of PointCloud2 messages
+  std::vector<std::byte> shuffled;
   std::size_t nan_points = 0;
 
   Fixture() {
@@ -97,22 +100,38 @@ struct Fixture {
       cloud[i] = pcl::PointXYZ(p.x(), p.y(), p.z());
       if (!p.allFinite()) ++nan_points;
     }
-    const std::size_t row_step = frame.width * kStep2 + kRowPad2;
-    cloud2.assign(row_step * frame.height, std::byte{0x7f});
-    for (std::uint32_t v = 0; v < frame.height; ++v)
-      for (std::uint32_t u = 0; u < frame.width; ++u) {
-        const Eigen::Vector3f& p = frame.points[v * frame.width + u];
-        std::byte* at = cloud2.data() + v * row_step + u * kStep2;
-        std::memcpy(at + kX2, &p.x(), 4);
-        std::memcpy(at + kY2, &p.y(), 4);
-        std::memcpy(at + kZ2, &p.z(), 4);
-      }
+    xyzrgb = repack(kXyzrgb);
+    shuffled = repack(kShuffled);
   }
   ~Fixture() {
     std::error_code ec;
     fs::remove_all(dir, ec);
   }
   [[nodiscard]] const cbostm::ObjectSpec& object() const { return site.object(kObject); }
+
+  // A PointCloud2 layout: point step, x/y/z offsets, bytes of padding after each row.
+  struct Layout {
+    cbostm::PointLayout point;
+    std::size_t row_pad;
+  };
+  static constexpr Layout kXyzrgb{{32, 0, 4, 8}, 0};
+  static constexpr Layout kShuffled{{32, 12, 16, 4}, 16};
+  [[nodiscard]] std::vector<std::byte> repack(const Layout& l) const {
+    const std::size_t row_step = frame.width * l.point.point_step + l.row_pad;
+    std::vector<std::byte> out(row_step * frame.height, std::byte{0x7f});
+    for (std::uint32_t v = 0; v < frame.height; ++v)
+      for (std::uint32_t u = 0; u < frame.width; ++u) {
+        const Eigen::Vector3f& p = frame.points[v * frame.width + u];
+        std::byte* at = out.data() + v * row_step + u * l.point.point_step;
+        std::memcpy(at + l.point.x_offset, &p.x(), 4);
+        std::memcpy(at + l.point.y_offset, &p.y(), 4);
+        std::memcpy(at + l.point.z_offset, &p.z(), 4);
+      }
+    return out;
+  }
+  [[nodiscard]] cbostm::FrameView view_of(const std::vector<std::byte>& data, const Layout& l) const {
+    return {data.data(), frame.width, frame.height, l.point, frame.width * l.point.point_step + l.row_pad};
+  }
 };
 
 Fixture& fixture() {
@@ -266,6 +285,16 @@ void BM_read_once(benchmark::State& state) {
   frame_counters(state, f);
 }
 
+void BM_read_once_pcl(benchmark::State& state) {
+  const Fixture& f = fixture();
+  for (auto _ : state) {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (const auto& p : f.cloud.points) sum += p.getVector3fMap();
+    benchmark::DoNotOptimize(sum);
+  }
+  frame_counters(state, f);
+}
+
 // The dispatched loop must count exactly what the portable one counts, cell by cell.
 bool check_same_counts(benchmark::State& state, const Fixture& f) {
   const auto& o = f.object();
@@ -353,11 +382,14 @@ void BM_cbostm_inspect_view_pcl(benchmark::State& state) {
                                         {sizeof(pcl::PointXYZ), 0, 4, 8}));
 }
 
-void BM_cbostm_inspect_view_pointcloud2(benchmark::State& state) {
+void BM_cbostm_inspect_view_xyzrgb(benchmark::State& state) {
   const Fixture& f = fixture();
-  inspect_door(state, cbostm::FrameView(f.cloud2.data(), f.frame.width, f.frame.height,
-                                        {Fixture::kStep2, Fixture::kX2, Fixture::kY2, Fixture::kZ2},
-                                        f.frame.width * Fixture::kStep2 + Fixture::kRowPad2));
+  inspect_door(state, f.view_of(f.xyzrgb, Fixture::kXyzrgb));
+}
+
+void BM_cbostm_inspect_view_shuffled(benchmark::State& state) {
+  const Fixture& f = fixture();
+  inspect_door(state, f.view_of(f.shuffled, Fixture::kShuffled));
 }
 
 void BM_pcl_transform_crop_voxel(benchmark::State& state) {
@@ -405,7 +437,9 @@ BENCHMARK(BM_cbostm_classify)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_classify_6)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_inspect)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_inspect_view_pcl)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_cbostm_inspect_view_pointcloud2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_inspect_view_xyzrgb)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_inspect_view_shuffled)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_read_once_pcl)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_pcl_transform_crop_voxel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_pcl_cropbox_transform_voxel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_pcl_classify)->Unit(benchmark::kMicrosecond);

@@ -113,13 +113,17 @@ struct RowMapping {
 // tested in one go; only steps with a point inside touch the counts. "avx2" only, never "fma":
 // a fused multiply-add rounds once instead of twice and would move points on cell faces.
 // Returns the number of points of the first (n / 8) * 8 that were counted. kGrown as in count_scalar.
-// Where the eight points of a step come from: packed floats (three loads and blends), or any
-// layout (three gathers at the point step).
+// Where the eight points of a step come from, fastest first: packed floats (three loads and
+// blends); 16-byte points x y z w, as pcl::PointXYZ and a ROS depth driver's XYZ PointCloud2 (four
+// loads of two points, transposed within lanes); x, y, z as three floats followed by at least four
+// more bytes in the point, as PCL's other point types and XYZRGB PointCloud2 (one 16-byte load a
+// point, then a transpose); any other layout (three gathers at the point step).
 struct PointSource {
+  enum class Load { packed, xyzw, xyz_quads, gather };
   const std::byte* first;
   std::size_t step;  // bytes between points
   int x, y, z;       // byte offsets in a point
-  bool packed;
+  Load load;
 };
 
 template <bool kGrown>
@@ -150,7 +154,29 @@ __attribute__((target("avx2"))) std::size_t count_avx2(const PointSource& src, s
   const std::byte* at = src.first;
   for (std::size_t s = 0; s < steps; ++s, at += 8 * src.step) {
     __m256 x, y, z;
-    if (src.packed) {
+    if (src.load == PointSource::Load::xyzw) {
+      // Rows [p0 | p1], [p2 | p3], [p4 | p5], [p6 | p7] transposed lane by lane: x holds
+      // x0 x2 x4 x6 | x1 x3 x5 x7, and y and z the same points.
+      const auto* f = reinterpret_cast<const float*>(at);
+      const __m256 r0 = _mm256_loadu_ps(f), r1 = _mm256_loadu_ps(f + 8);
+      const __m256 r2 = _mm256_loadu_ps(f + 16), r3 = _mm256_loadu_ps(f + 24);
+      const __m256 t0 = _mm256_unpacklo_ps(r0, r1);  // x0 x2 y0 y2 | x1 x3 y1 y3
+      const __m256 t1 = _mm256_unpacklo_ps(r2, r3);  // x4 x6 y4 y6 | x5 x7 y5 y7
+      const __m256 t2 = _mm256_unpackhi_ps(r0, r1);  // z0 z2 w0 w2 | z1 z3 w1 w3
+      const __m256 t3 = _mm256_unpackhi_ps(r2, r3);
+      x = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(1, 0, 1, 0));
+      y = _mm256_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 2, 3, 2));
+      z = _mm256_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0));
+    } else if (src.load == PointSource::Load::xyz_quads) {
+      // Points 0-3 and 4-7 as rows of x y z w, transposed into lanes.
+      __m128 q[8];
+      for (int k = 0; k < 8; ++k) q[k] = _mm_loadu_ps(reinterpret_cast<const float*>(at + k * src.step + src.x));
+      _MM_TRANSPOSE4_PS(q[0], q[1], q[2], q[3]);
+      _MM_TRANSPOSE4_PS(q[4], q[5], q[6], q[7]);
+      x = _mm256_set_m128(q[4], q[0]);
+      y = _mm256_set_m128(q[5], q[1]);
+      z = _mm256_set_m128(q[6], q[2]);
+    } else if (src.load == PointSource::Load::packed) {
       const auto* xyz = reinterpret_cast<const float*>(at);
       const __m256 a = _mm256_loadu_ps(xyz);
       const __m256 b = _mm256_loadu_ps(xyz + 8);
@@ -221,8 +247,14 @@ void count_run(const FrameView& view, const std::byte* first, std::size_t n, con
   if (!scalar_only && use_avx2() && grid_fits && l.point_step <= kMaxGatherStep) {
     head = n / 8 * 8;
     if (head > 0) {
+      const bool xyz_quads = l.y_offset == l.x_offset + 4 && l.z_offset == l.x_offset + 8 &&
+                             l.x_offset + 16 <= l.point_step;
+      const auto load = view.packed()                           ? PointSource::Load::packed
+                        : xyz_quads && l.point_step == 16 && l.x_offset == 0 ? PointSource::Load::xyzw
+                        : xyz_quads                                 ? PointSource::Load::xyz_quads
+                                                                    : PointSource::Load::gather;
       const PointSource src{first, l.point_step, static_cast<int>(l.x_offset), static_cast<int>(l.y_offset),
-                            static_cast<int>(l.z_offset), view.packed()};
+                            static_cast<int>(l.z_offset), load};
       out.points_in_area += count_avx2<kGrown>(src, n, RowMapping(map, grid), out.counts.data());
     }
   }

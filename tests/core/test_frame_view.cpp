@@ -59,7 +59,9 @@ TEST(FrameView, EveryLayoutCountsWhatTheFrameCounts) {
   const auto packed = cbostm::count_area_occupancy(f, f.W_T_S, area, grid);
   ASSERT_GT(packed.points_in_area, 500U);
   const std::vector<Layout> layouts{{12, 0, 4, 8, 0},    // packed, as a Frame
-                                    {16, 0, 4, 8, 0},    // pcl::PointXYZ
+                                    {16, 0, 4, 8, 0},    // pcl::PointXYZ, a ROS depth driver's XYZ
+                                    {32, 0, 4, 8, 16},   // pcl::PointXYZRGB-like, padded rows
+                                    {24, 4, 8, 12, 0},   // x y z behind a field, w in the point
                                     {32, 12, 16, 4, 0},  // PointCloud2, fields rgb z _ x y
                                     {32, 12, 16, 4, 16}, // ... with padded rows
                                     {20, 8, 0, 16, 3}};  // odd step, y first, unaligned rows
