@@ -6,8 +6,8 @@
 namespace cbostm::detail {
 
 [[nodiscard]] Classification classify_shifted_as(const std::vector<ShiftedSignature>& candidates, std::size_t points,
-                                   const ObjectSpec& object, const std::vector<const Template*>& templates,
-                                   const LabelThresholds& thresholds, const VoxelWeights* weights,
-                                   bool thresholds_shifted, double per_half_cell);
+                                                 const ObjectSpec& object, const std::vector<const Template*>& templates,
+                                                 const LabelThresholds& thresholds, const VoxelWeights* weights,
+                                                 bool thresholds_shifted, double per_half_cell);
 
 }  // namespace cbostm::detail

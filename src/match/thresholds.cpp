@@ -20,10 +20,6 @@ double median_of(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-}  // namespace
-
-namespace detail {
-
 // Agreement counts every cell, so one voxel is 1/N of it; Jaccard counts the occupied ones only, so
 // one voxel of a template with k occupied is about 1/k (a sparse window frame: 1/60, not 1/350).
 double one_voxel_of_score(const ObjectSpec& object, const std::vector<const Template*>& templates) {
@@ -43,11 +39,11 @@ bool matched_shifted(const ObjectSpec& object, const std::vector<const Template*
          std::all_of(templates.begin(), templates.end(), [&](const Template* t) { return t->shifted.size() == n; });
 }
 
+}  // namespace
 
-SelfMatch self_match(const ObjectSpec& object, const std::vector<const Template*>& templates) {
-  const double one_cell = one_voxel_of_score(object, templates);
-  return {matched_shifted(object, templates), kShiftPenaltyVoxels * one_cell, one_cell};
-}
+namespace detail {
+
+namespace {
 
 // Template t against u, as a frame recorded as t would score against u.
 double template_score(const Template& t, const Template& u, const ObjectSpec& object, const VoxelWeights* weights,
@@ -61,6 +57,12 @@ double template_score(const Template& t, const Template& u, const ObjectSpec& ob
   return best;
 }
 
+}  // namespace
+
+SelfMatch self_match(const ObjectSpec& object, const std::vector<const Template*>& templates) {
+  const double one_cell = one_voxel_of_score(object, templates);
+  return {matched_shifted(object, templates), kShiftPenaltyVoxels * one_cell, one_cell};
+}
 
 LeaveOneOut same_label_leave_one_out(const ObjectSpec& object, const std::vector<const Template*>& templates,
                                      const VoxelWeights* weights, const SelfMatch& how) {
@@ -91,7 +93,6 @@ std::optional<double> threshold_below(const LeaveOneOut& loo, double sigma_cells
   const double sigma = std::max(loo.sigma, sigma_cells * loo.one_cell);
   return std::clamp(std::min(lowest - loo.one_cell, loo.median - 4.0 * sigma), 0.0, 1.0);
 }
-
 
 // The warning of auto_threshold_outlier, from scores already computed.
 std::optional<std::string> outlier_warning(const LeaveOneOut& loo, const ObjectSpec& object, double sigma_cells) {

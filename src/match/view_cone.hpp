@@ -1,5 +1,5 @@
 #pragma once
-// Private to matching.
+// Whether an area lies in an organised frame's view. Private to matching.
 #include <cbostm/core/frame_view.hpp>
 
 #include <Eigen/Geometry>
