@@ -107,6 +107,14 @@ class Inspector {
   // Re-reads the template store if a file changed; true if it did (and thresholds were recomputed).
   bool refresh();
 
+  // Reads and prepares the reference cloud kept with `t` (a template of `object`) now, rather than
+  // in the first frame that needs it. Throws cbostm::Error when it cannot be read.
+  void load_reference(const ObjectSpec& object, const Template& t) const;
+  // Never fits the reference file `reference` again: an object that would be posed with it gets
+  // PoseStatus::not_found and `reason` (e.g. the process died reading it, as a patrol's crash-only
+  // bookkeeping tells). Not while another thread inspects.
+  void refuse_reference(const std::filesystem::path& reference, std::string reason);
+
   [[nodiscard]] const Site& site() const;
   [[nodiscard]] const SiteClassifier& classifier() const;
   // The store's folder; empty for a fixed set of templates.

@@ -4,6 +4,8 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <map>
 #include <utility>
 
 namespace cbostm {
@@ -27,6 +29,7 @@ struct Inspector::State {
   TemplateStore* store = nullptr;
   std::optional<SiteClassifier> classifier;
   ObjectPoser poser;
+  std::map<std::filesystem::path, std::string> refused;  // reference file -> why it is not fitted
 };
 
 Inspector::Inspector(const std::filesystem::path& site_file, const std::filesystem::path& templates_dir)
@@ -61,11 +64,20 @@ std::filesystem::path Inspector::templates_dir() const { return s_->store ? s_->
 
 bool Inspector::refresh() { return s_->classifier->refresh(); }
 
+void Inspector::load_reference(const ObjectSpec& object, const Template& t) const {
+  (void)s_->poser.reference_pose(object, t);
+}
+
+void Inspector::refuse_reference(const std::filesystem::path& reference, std::string reason) {
+  s_->refused[reference] = std::move(reason);
+}
+
 namespace {
 
 // The pose of one object per the one pose policy (PoseStatus), and the label of its opening.
 void attach_pose(ObjectInspection& r, const ObjectSpec& object, const ObjectMatcher& matcher, const ObjectPoser& poser,
-                 const FrameView& frame, const Eigen::Isometry3d& W_T_S) {
+                 const std::map<std::filesystem::path, std::string>& refused, const FrameView& frame,
+                 const Eigen::Isometry3d& W_T_S) {
   const auto& templates = matcher.templates();
   const bool any_reference =
       std::any_of(templates.begin(), templates.end(), [](const Template* t) { return !t->reference.empty(); });
@@ -82,6 +94,11 @@ void attach_pose(ObjectInspection& r, const ObjectSpec& object, const ObjectMatc
                         : fmt::format("no reference of a '{}' state recorded", object.state_of(r.match.best_match));
     return;
   }
+  if (const auto bad = refused.find(chosen->reference); bad != refused.end()) {
+    r.pose_status = PoseStatus::not_found;
+    r.pose_reason = bad->second;
+    return;
+  }
   try {
     r.reference_W_T_O = poser.reference_pose(object, *chosen);
     PoseAttempt a = poser.estimate(object, *chosen, frame, W_T_S);
@@ -92,7 +109,7 @@ void attach_pose(ObjectInspection& r, const ObjectSpec& object, const ObjectMatc
     }
     r.pose_status = PoseStatus::found;
     r.pose = std::move(a.pose);
-  } catch (const Error& e) {  // an unreadable reference costs this pose, not the frame
+  } catch (const std::exception& e) {  // an unreadable reference costs this pose, not the frame
     r.pose_status = PoseStatus::not_found;
     r.pose_reason = e.what();
     return;
@@ -141,7 +158,7 @@ FrameInspection Inspector::inspect(const FrameView& frame, const Eigen::Isometry
     const ObjectSpec& object = site.object(c.object_id);
     r.label = c.label;
     r.state = object.state_of(c.label);
-    attach_pose(r, object, *classifier.matcher(c.object_id), s_->poser, frame, pose_W_T_S);
+    attach_pose(r, object, *classifier.matcher(c.object_id), s_->poser, s_->refused, frame, pose_W_T_S);
     out.objects.push_back(std::move(r));
   }
   return out;
