@@ -9,6 +9,7 @@ target_sources(cbostm PRIVATE
   classifier.cpp
   scoring_choice.cpp
   dataset.cpp
+  error.cpp
   json.cpp
   object_pose.cpp
   occupancy.cpp

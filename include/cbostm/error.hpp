@@ -3,6 +3,7 @@
 // where known, the line and key, so the CLI prints it as is and exits 1.
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace cbostm {
 
@@ -10,5 +11,9 @@ class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// A message made safe to print as one line: control characters (a newline in a file name, an
+// escape sequence) become \n, \r, \t or \xNN; everything else is kept.
+[[nodiscard]] std::string one_line(std::string_view message);
 
 }  // namespace cbostm

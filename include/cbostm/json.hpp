@@ -32,6 +32,10 @@ class JsonWriter {
   bool after_key_ = false;
 };
 
+// The body of a JSON string for any bytes: valid UTF-8 is kept as is, quotes, backslashes and
+// control characters are escaped, and each byte that is not part of valid UTF-8 (a file name or
+// label in Latin-1, a truncated sequence, an overlong form, a surrogate) becomes \ufffd, so the
+// output is always valid JSON.
 [[nodiscard]] std::string json_escape(std::string_view s);
 
 }  // namespace cbostm

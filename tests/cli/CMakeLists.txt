@@ -1,2 +1,2 @@
-cbostm_add_test(test_cli test_cli.cpp test_office1.cpp)
+cbostm_add_test(test_cli test_cli.cpp test_office1.cpp test_hostile_names.cpp)
 add_dependencies(test_cli cboscan)

@@ -29,11 +29,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
-  } catch (const cbostm::Error& e) {
-    fmt::print(stderr, "cboscan: error: {}\n", e.what());
-    return 1;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "cboscan: error: {}\n", e.what());
+    // One line per message, whatever bytes a file name quoted in it holds.
+    fmt::print(stderr, "cboscan: error: {}\n", cbostm::one_line(e.what()));
     return 1;
   }
   return 0;

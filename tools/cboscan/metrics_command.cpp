@@ -25,7 +25,7 @@ void run(const MetricsOptions& o) {
   std::map<std::string, std::vector<std::string>> order;
   if (!o.site.empty()) order = cbostm::site_label_order(cbostm::load_site(o.site));
   const cbostm::MetricsReport report = cbostm::compute_metrics(predictions, order);
-  for (const auto& w : report.warnings) fmt::print(stderr, "cboscan: warning: {}\n", w);
+  for (const auto& w : report.warnings) fmt::print(stderr, "cboscan: warning: {}\n", cbostm::one_line(w));
   if (o.json) {
     fmt::print("{}\n", cbostm::metrics_json(report));
   } else {

@@ -65,14 +65,14 @@ class Loop {
   void frame(const cbostm::PatrolFrameInfo& info) {
     if (runner_.refresh_templates()) {
       if (!o_.quiet) fmt::print(stderr, "cboscan: patrol: templates reloaded: {} in {}\n", store_.all().size(),
-                                store_.dir().string());
+                                cbostm::one_line(store_.dir().string()));
       report_store_problems();
       report_scoring();
     }
     const cbostm::PatrolOutcome r = runner_.process(info);
     count(r, info.path);
     if (!o_.quiet)
-      for (const auto& why : r.no_pose) fmt::print(stderr, "cboscan: patrol: {}: {}\n", info.path.string(), why);
+      for (const auto& why : r.no_pose) fmt::print(stderr, "cboscan: patrol: {}\n", cbostm::one_line(info.path.string() + ": " + why));
     for (const auto& e : r.events) emit(e, info.path.string());
   }
 
@@ -91,7 +91,7 @@ class Loop {
       case cbostm::PatrolOutcome::Status::already_in_map: ++totals_.already; break;
       case cbostm::PatrolOutcome::Status::skipped:
         ++totals_.skipped;
-        fmt::print(stderr, "cboscan: patrol: skipped {}: {}\n", path.string(), r.reason);
+        fmt::print(stderr, "cboscan: patrol: skipped {}\n", cbostm::one_line(path.string() + ": " + r.reason));
         break;
     }
   }
@@ -116,7 +116,7 @@ class Loop {
 
   void report_store_problems() {
     for (const auto& p : store_.problems())
-      if (reported_.insert(p).second) fmt::print(stderr, "cboscan: patrol: template refused: {}\n", p);
+      if (reported_.insert(p).second) fmt::print(stderr, "cboscan: patrol: template refused: {}\n", cbostm::one_line(p));
   }
 
   // What `score: auto` chose for each object, and templates that alone set an `auto` reject
