@@ -45,13 +45,21 @@ struct MetricsReport {
   std::vector<ModelPoseMetrics> pose;
 };
 
+// The most distinct labels (truth and predicted together) one model may have. The confusion
+// matrix and its table grow with the square of it: 256 labels are 65,536 cells (0.5 MB, a table
+// about 0.4 MB wide), 5,000 would be 25 M cells. Object states number a handful; more means the
+// file is not what it seems. Overridable (`cboscan metrics --max-labels`).
+inline constexpr std::size_t kMaxLabelsPerModel = 256;
+
 // label_order: per model, labels in report order (from the site file). Labels seen in the
 // predictions but not listed are appended in order of first appearance; listed labels that never
 // occur still get a row and a column. Models come in order of first appearance.
-// Throws cbostm::Error for a prediction with an empty model, truth or predicted label.
+// Throws cbostm::Error for a prediction with an empty model, truth or predicted label, and for a
+// model with more than max_labels labels, before any matrix is allocated.
 [[nodiscard]] MetricsReport compute_metrics(
     const std::vector<Prediction>& predictions,
-    const std::map<std::string, std::vector<std::string>>& label_order = {});
+    const std::map<std::string, std::vector<std::string>>& label_order = {},
+    std::size_t max_labels = kMaxLabelsPerModel);
 
 // Per model, the labels of its objects in site order (objects sharing a model are merged).
 [[nodiscard]] std::map<std::string, std::vector<std::string>> site_label_order(const Site& site);
@@ -68,8 +76,10 @@ struct MetricsReport {
 
 // CSV with a header holding at least model, truth and predicted (any order; file, object and
 // score are read when present, other columns ignored). RFC 4180 quoting, CRLF, a UTF-8 BOM and
-// blank lines are accepted. Throws cbostm::Error naming the file and line.
-[[nodiscard]] std::vector<Prediction> read_predictions_csv(const std::filesystem::path& path);
+// blank lines are accepted. Throws cbostm::Error naming the file and line, also for the line where
+// a model gets more than max_labels distinct labels.
+[[nodiscard]] std::vector<Prediction> read_predictions_csv(const std::filesystem::path& path,
+                                                           std::size_t max_labels = kMaxLabelsPerModel);
 
 // Writes the columns file,object,model,truth,predicted,score (NaN score = empty field).
 // Atomic: the file appears complete or not at all.

@@ -89,7 +89,8 @@ ModelMetrics finish(const Tally& t, MetricsReport& report) {
 }  // namespace
 
 MetricsReport compute_metrics(const std::vector<Prediction>& predictions,
-                              const std::map<std::string, std::vector<std::string>>& label_order) {
+                              const std::map<std::string, std::vector<std::string>>& label_order,
+                              std::size_t max_labels) {
   std::vector<Tally> tallies;
   std::unordered_map<std::string, std::size_t> model_index;
   for (std::size_t n = 0; n < predictions.size(); ++n) {
@@ -114,6 +115,10 @@ MetricsReport compute_metrics(const std::vector<Prediction>& predictions,
     Tally& t = tallies[it->second];
     const std::size_t truth = t.label_index(p.truth);
     const std::size_t predicted = t.label_index(p.predicted);
+    if (t.labels.size() > max_labels)
+      throw Error("prediction " + std::to_string(n + 1) + (p.file.empty() ? "" : " (" + p.file + ")") + ": model '" +
+                  p.model + "' has more than " + std::to_string(max_labels) +
+                  " distinct labels; its confusion matrix grows with their square");
     t.pairs.emplace_back(truth, predicted);
   }
 

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 namespace cbostm {
@@ -142,7 +143,16 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
-std::vector<Prediction> read_predictions_csv(const std::filesystem::path& path) {
+namespace {
+
+// A field quoted in a message: its first 80 bytes, so that one line stays readable.
+std::string excerpt_of(const std::string& field) {
+  return field.size() <= 80 ? field : fmt::format("{}... ({} bytes)", field.substr(0, 80), field.size());
+}
+
+}  // namespace
+
+std::vector<Prediction> read_predictions_csv(const std::filesystem::path& path, std::size_t max_labels) {
   const std::string file = path.string();
   const std::string text = read_all(path);
   Parser parser(text, file);
@@ -169,6 +179,7 @@ std::vector<Prediction> read_predictions_csv(const std::filesystem::path& path) 
 
   const std::size_t n_fields = header->fields.size();
   std::vector<Prediction> out;
+  std::map<std::string, std::set<std::string>> labels_of;  // per model, at most max_labels + 1 entries
   while (auto r = parser.next()) {
     if (r->blank) continue;
     if (r->fields.size() != n_fields) {
@@ -190,10 +201,17 @@ std::vector<Prediction> read_predictions_csv(const std::filesystem::path& path) 
       double v = 0;
       const auto [end, ec] = std::from_chars(score.data(), score.data() + score.size(), v);
       if (ec != std::errc() || end != score.data() + score.size()) {
-        throw Error(fmt::format("{}: line {}: score: '{}' is not a number", file, r->line, score));
+        throw Error(fmt::format("{}: line {}: score: '{}' is not a number", file, r->line, excerpt_of(score)));
       }
       p.score = v;
     }
+    std::set<std::string>& labels = labels_of[p.model];
+    labels.insert(p.truth);
+    labels.insert(p.predicted);
+    if (labels.size() > max_labels)
+      throw Error(fmt::format("{}: line {}: model '{}' has more than {} distinct labels (truth and predicted); its "
+                              "confusion matrix grows with their square. Give --max-labels N to allow more",
+                              file, r->line, excerpt_of(p.model), max_labels));
     out.push_back(std::move(p));
   }
   return out;

@@ -5,6 +5,7 @@ cbostm_add_test(test_metrics
   test_metrics_output.cpp
   test_metrics_cli.cpp
   test_predictions_csv.cpp
+  test_metrics_label_limit.cpp
   test_report.cpp
   test_progress.cpp
   ${PROJECT_SOURCE_DIR}/tools/cboscan/progress.cpp

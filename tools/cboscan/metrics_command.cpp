@@ -17,14 +17,15 @@ struct MetricsOptions {
   std::string predictions;
   std::string site;
   bool json = false;
+  std::size_t max_labels = cbostm::kMaxLabelsPerModel;
 };
 
 void run(const MetricsOptions& o) {
-  const auto predictions = cbostm::read_predictions_csv(o.predictions);
+  const auto predictions = cbostm::read_predictions_csv(o.predictions, o.max_labels);
   if (predictions.empty()) throw cbostm::Error(o.predictions + ": no predictions, only a header");
   std::map<std::string, std::vector<std::string>> order;
   if (!o.site.empty()) order = cbostm::site_label_order(cbostm::load_site(o.site));
-  const cbostm::MetricsReport report = cbostm::compute_metrics(predictions, order);
+  const cbostm::MetricsReport report = cbostm::compute_metrics(predictions, order, o.max_labels);
   for (const auto& w : report.warnings) fmt::print(stderr, "cboscan: warning: {}\n", cbostm::one_line(w));
   if (o.json) {
     fmt::print("{}\n", cbostm::metrics_json(report));
@@ -47,6 +48,10 @@ void add_metrics_command(CLI::App& app) {
   cmd->add_option("predictions", opts->predictions, "Predictions CSV (model,truth,predicted,...)")->required();
   cmd->add_flag("--json", opts->json, "Print the metrics as JSON instead of tables (schema in docs/metrics.md)");
   cmd->add_option("--site", opts->site, "Site file whose objects give each model's label order");
+  cmd->add_option("--max-labels", opts->max_labels,
+                  "Refuse a model with more distinct labels than this (its confusion matrix grows with the square)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
   cmd->callback([opts] { run(*opts); });
 }
 
