@@ -26,7 +26,7 @@ bool is_safe_name(const std::string& s) {
 
 void check_name(const yaml::Reader& r, const YAML::Node& at, std::string_view key, const std::string& name) {
   if (!is_safe_name(name))
-    r.fail(at, key, fmt::format("'{}' is not a valid name (use 1-64 letters, digits, '_', '-', '.')", name));
+    r.fail(at, key, fmt::format("'{}' is not a valid name (use 1-64 letters, digits, '_', '-', '.')", yaml::excerpt(name)));
 }
 
 RobotSpec parse_robot(const yaml::Reader& r, const std::string& name, const YAML::Node& node) {
@@ -57,7 +57,9 @@ GridShape parse_grid(const yaml::Reader& r, const YAML::Node& node) {
     n[i] = r.as_integer(node[i], "grid");
     if (n[i] < 1 || n[i] > 1024) r.fail(node[i], "grid", "each count must be in 1..1024");
   }
-  if (n[0] * n[1] * n[2] > (1L << 22)) r.fail(node, "grid", "more than 4,194,304 cells");
+  if (n[0] * n[1] * n[2] > kMaxGridCells)
+    r.fail(node, "grid", fmt::format("{} cells; at most {} (kMaxGridCells, docs/site-file.md)", n[0] * n[1] * n[2],
+                                     kMaxGridCells));
   return {static_cast<int>(n[0]), static_cast<int>(n[1]), static_cast<int>(n[2])};
 }
 
@@ -76,7 +78,7 @@ TimeWindow parse_window(const yaml::Reader& r, const YAML::Node& node) {
   char tail = 0;
   if (std::sscanf(text.c_str(), "%d:%d-%d:%d%c", &h1, &m1, &h2, &m2, &tail) != 4 || h1 < 0 || h1 > 24 || h2 < 0 ||
       h2 > 24 || m1 < 0 || m1 > 59 || m2 < 0 || m2 > 59 || (h1 == 24 && m1) || (h2 == 24 && m2))
-    r.fail(node, "during", fmt::format("'{}' is not a time window like \"20:00-07:00\"", text));
+    r.fail(node, "during", fmt::format("'{}' is not a time window like \"20:00-07:00\"", yaml::excerpt(text)));
   return {h1 * 60 + m1, h2 * 60 + m2};
 }
 
@@ -90,7 +92,7 @@ Expectation parse_expect(const yaml::Reader& r, const YAML::Node& node, const Ob
     for (const auto& l : o.labels) known.insert(o.state_of(l));
     known.insert(o.on_reject);
     for (const auto& s : e.states)
-      if (!known.count(s)) r.fail(st, "expect.state", fmt::format("'{}' is not a state of {}", s, o.id));
+      if (!known.count(s)) r.fail(st, "expect.state", fmt::format("'{}' is not a state of {}", yaml::excerpt(s), o.id));
   }
   if (const YAML::Node d = node["during"]; d.IsDefined()) {
     if (d.IsSequence()) {
@@ -124,7 +126,7 @@ PoseSpec parse_pose(const yaml::Reader& r, const YAML::Node& node) {
     if (s == "full") p.search = PoseSpec::Search::full;
     else if (s == "yaw") p.search = PoseSpec::Search::yaw;
     else if (s == "nearby") p.search = PoseSpec::Search::nearby;
-    else r.fail(node["search"], "pose.search", fmt::format("'{}' is not full, yaw or nearby", s));
+    else r.fail(node["search"], "pose.search", fmt::format("'{}' is not full, yaw or nearby", yaml::excerpt(s)));
   }
   if (node["viewpoint"].IsDefined()) p.viewpoint = r.boolean(node, "viewpoint");
   if (node["min_fitness"].IsDefined()) {
@@ -180,7 +182,7 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
           o.reject_below.threshold = v;
           continue;
         }
-        if (!o.has_label(label)) r.fail(kv.first, "reject_below", fmt::format("'{}' is not one of the labels", label));
+        if (!o.has_label(label)) r.fail(kv.first, "reject_below", fmt::format("'{}' is not one of the labels", yaml::excerpt(label)));
         const auto [kind, v] = parse_threshold(r, kv.second, "reject_below." + label);
         o.reject_below.per_label.push_back({label, kind, v});
       }
@@ -195,7 +197,7 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
   if (node["on_reject"].IsDefined()) {
     o.on_reject = r.string(node, "on_reject");
     if (o.on_reject != "unknown" && !o.has_label(o.on_reject))
-      r.fail(node["on_reject"], "on_reject", fmt::format("'{}' is not one of the labels, nor unknown", o.on_reject));
+      r.fail(node["on_reject"], "on_reject", fmt::format("'{}' is not one of the labels, nor unknown", yaml::excerpt(o.on_reject)));
   }
   for (const auto& p : o.reject_below.per_label)
     if (p.label == o.on_reject)
@@ -207,21 +209,15 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
     else if (s == "jaccard") o.scoring = Scoring::jaccard;
     else if (s == "discriminative") o.scoring = Scoring::discriminative;
     else if (s == "auto") o.scoring = Scoring::automatic;
-    else r.fail(node["score"], "score", fmt::format("'{}' is not auto, agreement, jaccard or discriminative", s));
+    else r.fail(node["score"], "score", fmt::format("'{}' is not auto, agreement, jaccard or discriminative", yaml::excerpt(s)));
   }
-  if (node["shift_search"].IsDefined()) {
-    o.shift_search = r.boolean(node, "shift_search");
-    // The half-cell counts take 8x the cells (plus a border); keep them to a modest buffer.
-    const double half_cells = (2.0 * o.grid.nx + 2) * (2.0 * o.grid.ny + 2) * (2.0 * o.grid.nz + 2);
-    if (o.shift_search && half_cells > 16.0 * 1024 * 1024)
-      r.fail(node["shift_search"], "shift_search", fmt::format("grid [{}, {}, {}] is too fine for it", o.grid.nx,
-                                                               o.grid.ny, o.grid.nz));
-  }
+  // No limit of its own: kMaxGridCells already keeps its half-cell counts under 17 M.
+  if (node["shift_search"].IsDefined()) o.shift_search = r.boolean(node, "shift_search");
   if (const YAML::Node st = node["states"]; st.IsDefined()) {
     if (!st.IsMap()) r.fail(st, "states", "expected a map label -> state, e.g. { open_45: open }");
     for (const auto& kv : st) {
       const std::string label = kv.first.Scalar();
-      if (!o.has_label(label)) r.fail(kv.first, "states", fmt::format("'{}' is not one of the labels", label));
+      if (!o.has_label(label)) r.fail(kv.first, "states", fmt::format("'{}' is not one of the labels", yaml::excerpt(label)));
       const std::string state = r.as_string(kv.second, "states");
       check_name(r, kv.second, "states", state);
       o.states[label] = state;
@@ -240,7 +236,7 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
         r.fail(a, "hinge.angles", "expected a map of two or more labels -> opening in degrees, e.g. { closed: 0, open: 90 }");
       for (const auto& kv : a) {
         const std::string label = kv.first.Scalar();
-        if (!o.has_label(label)) r.fail(kv.first, "hinge.angles", fmt::format("'{}' is not one of the labels", label));
+        if (!o.has_label(label)) r.fail(kv.first, "hinge.angles", fmt::format("'{}' is not one of the labels", yaml::excerpt(label)));
         const double deg = r.as_number(kv.second, "hinge.angles");
         if (!(std::abs(deg) <= 360.0)) r.fail(kv.second, "hinge.angles", fmt::format("{} is not an angle in degrees", deg));
         hinge.angles.emplace_back(label, deg);

@@ -16,7 +16,35 @@
 namespace cbostm {
 namespace {
 
-constexpr std::string_view kFormat = "cbostm-template/1";
+// Version 2 added `checksum`; version 1 files (no checksum) still load (docs/templates.md).
+constexpr std::string_view kFormat = "cbostm-template/2";
+constexpr std::string_view kFormatV1 = "cbostm-template/1";
+
+// FNV-1a (64 bit) over what decides a match: object, label, robot, grid, fingerprint, the number
+// of occupied cells and every bit of `bits` and `shifted`. Informational keys (source,
+// recorded_at, points, reference) are left out. It finds damage (a flipped bit, a truncated or
+// hand-edited file), not an attacker who can write the store, who could recompute it.
+std::string template_checksum(const Template& t) {
+  std::uint64_t h = 14695981039346656037ULL;
+  const auto feed = [&h](std::string_view text) {
+    for (const char c : text) {
+      h ^= static_cast<unsigned char>(c);
+      h *= 1099511628211ULL;
+    }
+  };
+  feed(fmt::format("{}\n{}\n{}\n{}x{}x{}\n{}\n{}\n", t.object_id, t.label, t.robot, t.grid.nx, t.grid.ny, t.grid.nz,
+                   t.fingerprint, t.bits.count()));
+  const auto feed_bits = [&](const Signature& bits) {
+    std::string digits(bits.size(), '0');
+    for (std::size_t i = 0; i < bits.size(); ++i)
+      if (bits.test(i)) digits[i] = '1';
+    feed(digits);
+    feed("\n");
+  };
+  feed_bits(t.bits);
+  for (const Signature& s : t.shifted) feed_bits(s);
+  return fmt::format("fnv1a64:{:016x}", h);
+}
 
 std::string format_bits(const Signature& bits, const GridShape& g, std::string_view indent = "  ") {
   std::string out;
@@ -73,9 +101,11 @@ Template read_template_file(const std::filesystem::path& path) {
   const yaml::Reader r(path);
   if (!root.IsDefined() || root.IsNull()) throw Error(fmt::format("{}: the template file is empty", path.string()));
   r.expect_map(root, "template", {"format", "object", "label", "robot", "grid", "fingerprint", "source", "recorded_at",
-                                  "points", "occupied", "bits", "shifted", "reference"});
-  if (const std::string f = r.string(root, "format"); f != kFormat)
-    r.fail(root["format"], "format", fmt::format("'{}' is not {} (re-record the template)", f, kFormat));
+                                  "points", "occupied", "checksum", "bits", "shifted", "reference"});
+  const std::string format = r.string(root, "format");
+  if (format != kFormat && format != kFormatV1)
+    r.fail(root["format"], "format",
+           fmt::format("'{}' is not {} or {} (re-record the template)", yaml::excerpt(format), kFormat, kFormatV1));
   Template t;
   t.file = path;
   t.object_id = r.string(root, "object");
@@ -88,6 +118,8 @@ Template read_template_file(const std::filesystem::path& path) {
     n[i] = r.as_integer(grid[i], "grid");
     if (n[i] < 1 || n[i] > 1024) r.fail(grid[i], "grid", "each count must be in 1..1024");
   }
+  if (n[0] * n[1] * n[2] > kMaxGridCells)
+    r.fail(grid, "grid", fmt::format("{} cells; at most {} (kMaxGridCells)", n[0] * n[1] * n[2], kMaxGridCells));
   t.grid = {static_cast<int>(n[0]), static_cast<int>(n[1]), static_cast<int>(n[2])};
   t.fingerprint = r.string(root, "fingerprint");
   if (root["source"].IsDefined()) t.source = r.string(root, "source");
@@ -116,9 +148,19 @@ Template read_template_file(const std::filesystem::path& path) {
     const std::filesystem::path ref = r.string(root, "reference");
     t.reference = ref.is_absolute() ? ref : path.parent_path() / ref;
   }
-  if (root["occupied"].IsDefined() && static_cast<std::size_t>(r.integer(root, "occupied")) != t.bits.count())
+  // Every recorder ever wrote `occupied`; a file without it was edited.
+  if (static_cast<std::size_t>(r.integer(root, "occupied")) != t.bits.count())
     r.fail(root["occupied"], "occupied", fmt::format("says {} but bits hold {} occupied cells (file damaged?)",
                                                      r.integer(root, "occupied"), t.bits.count()));
+  if (format == kFormat) {
+    const std::string written = r.string(root, "checksum");
+    if (const std::string actual = template_checksum(t); written != actual)
+      r.fail(root["checksum"], "checksum",
+             fmt::format("'{}' but the contents give '{}': the file was damaged or edited; re-record it",
+                         yaml::excerpt(written), actual));
+  } else if (root["checksum"].IsDefined()) {
+    r.fail(root["checksum"], "checksum", fmt::format("{} files have none; the format line was edited", kFormatV1));
+  }
   return t;
 }
 
@@ -137,6 +179,7 @@ void write_template_file(const std::filesystem::path& path, const Template& t) {
   std::replace(source.begin(), source.end(), '"', '\'');
   text += fmt::format("source: \"{}\"\nrecorded_at: \"{}\"\n", source, t.recorded_at);
   text += fmt::format("points: {}\noccupied: {}\n", t.points, t.bits.count());
+  text += fmt::format("checksum: \"{}\"\n", template_checksum(t));
   if (!t.reference.empty()) {
     const auto rel = t.reference.parent_path() == path.parent_path() ? t.reference.filename() : t.reference;
     text += fmt::format("reference: \"{}\"\n", rel.string());

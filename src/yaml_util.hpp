@@ -12,8 +12,18 @@
 
 namespace cbostm::yaml {
 
-// Parses a whole file; syntax errors become cbostm::Error with the line.
+// Parses a whole file; syntax errors become cbostm::Error with the line. A key that appears twice
+// in one map is refused with its line and the line of the first one (yaml-cpp keeps both and
+// lookups find the first, so the second would be ignored silently).
 [[nodiscard]] YAML::Node load_file(const std::filesystem::path& path);
+
+// Throws cbostm::Error naming `file`, the line and the key of the first key repeated in a map
+// anywhere under `root`.
+void reject_duplicate_keys(const YAML::Node& root, const std::filesystem::path& file);
+
+// A value quoted in a message, cut to its first 80 bytes (at a UTF-8 boundary) + "…" and its size
+// when longer, so that a message stays one readable line whatever the file holds.
+[[nodiscard]] std::string excerpt(std::string_view value);
 
 class Reader {
  public:

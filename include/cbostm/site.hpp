@@ -13,6 +13,11 @@
 
 namespace cbostm {
 
+// The most cells an object's grid (nx * ny * nz, each 1..1024) may have, shift search or not: a
+// template of it is about 1 MB of bits (9 MB with its shifted copies), and the shift search's
+// half-cell counts of any such grid stay under 17 M. Grids in use have hundreds to a few thousand.
+inline constexpr long kMaxGridCells = 1L << 20;
+
 // How a signature is compared with a template.
 enum class Scoring {
   agreement,  // the seed's: fraction of all N bits on which the two agree (1-1 and 0-0)

@@ -69,7 +69,7 @@ TEST(Templates, FileRoundTripsAndIsReadable) {
   // Human-readable: one quoted line per z layer of five 7-digit rows.
   const std::string text = slurp(dir / "t.yaml");
   EXPECT_NE(text.find("grid: [7, 5, 10]"), std::string::npos);
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 23);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 24);
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "temp file left: " << e.path();
 }
@@ -95,7 +95,7 @@ TEST(Templates, DamagedFilesAreRefusedWithFileAndLine) {
   EXPECT_NE(msg.find("occupied"), std::string::npos) << msg;
   msg = error_of([&] { (void)cbostm::read_template_file(with("0", "2")); });
   EXPECT_NE(msg.find("bad.yaml:"), std::string::npos) << msg;
-  msg = error_of([&] { (void)cbostm::read_template_file(with("format: cbostm-template/1", "format: other/9")); });
+  msg = error_of([&] { (void)cbostm::read_template_file(with("format: cbostm-template/2", "format: other/9")); });
   EXPECT_NE(msg.find("format"), std::string::npos) << msg;
   msg = error_of([&] { (void)cbostm::read_template_file(with("grid: [7, 5, 10]", "grid: [7, 5, 9]")); });
   EXPECT_NE(msg.find("expected 9 layers"), std::string::npos) << msg;
