@@ -11,7 +11,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
+#include <fstream>
+#include <unistd.h>
 
 namespace cbostm {
 namespace {
@@ -225,6 +229,10 @@ bool TemplateStore::refresh(const Site& site) {
   if (std::filesystem::is_directory(dir_, ec)) {
     for (auto it = std::filesystem::recursive_directory_iterator(dir_, ec);
          !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+      if (it->is_directory(ec) && it->path().filename().string().starts_with(".")) {
+        it.disable_recursion_pending();  // a batch being staged (TemplateBatch), or not ours
+        continue;
+      }
       if (!it->is_regular_file(ec) || !is_template_file(it->path())) continue;
       now[it->path()] = {it->file_size(ec), mtime_of(*it)};
     }
@@ -277,6 +285,124 @@ std::filesystem::path TemplateStore::path_for(const Template& t) const {
   std::replace_if(stem.begin(), stem.end(), [](char c) { return !(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'); }, '_');
   if (stem.size() > 40) stem.resize(40);
   return dir_ / t.object_id / fmt::format("{}__{}__{:x}.yaml", t.label, stem.empty() ? "frame" : stem, ns);
+}
+
+namespace {
+
+constexpr std::string_view kBatchPrefix = ".batch-";
+constexpr const char* kManifest = "MANIFEST";
+
+// On this host; EPERM means it runs under another user.
+bool process_alive(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM; }
+
+// The number after `prefix` up to the end or a '-', or 0 when there is none.
+long pid_after(const std::string& name, std::string_view prefix) {
+  const auto at = name.rfind(prefix);
+  if (at == std::string::npos) return 0;
+  long pid = 0;
+  std::size_t i = at + prefix.size(), digits = 0;
+  for (; i < name.size() && std::isdigit(static_cast<unsigned char>(name[i])) && digits < 9; ++i, ++digits)
+    pid = pid * 10 + (name[i] - '0');
+  const bool ends = i == name.size() || name[i] == '-';
+  return digits > 0 && ends ? pid : 0;
+}
+
+// Moves the listed files (relative paths) from `staging` into `dir` (those already moved are
+// skipped, so that a commit cut short can be finished), then removes `staging`.
+void move_into_place(const std::filesystem::path& staging, const std::filesystem::path& dir,
+                     const std::vector<std::filesystem::path>& files) {
+  std::error_code ec;
+  for (const auto& rel : files) {
+    const auto from = staging / rel, to = dir / rel;
+    if (!std::filesystem::exists(from, ec)) continue;
+    std::filesystem::create_directories(to.parent_path(), ec);
+    std::filesystem::rename(from, to, ec);
+    if (ec) throw Error(fmt::format("{}: cannot move it into place from {}: {}", to.string(), staging.string(), ec.message()));
+  }
+  std::filesystem::remove_all(staging, ec);
+}
+
+std::vector<std::filesystem::path> manifest_of(const std::filesystem::path& staging) {
+  std::vector<std::filesystem::path> out;
+  std::ifstream in(staging / kManifest);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.emplace_back(line);
+  return out;
+}
+
+}  // namespace
+
+TemplateBatch::TemplateBatch(const std::filesystem::path& store_dir) : dir_(store_dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec) throw Error(fmt::format("{}: cannot create the template store: {}", dir_.string(), ec.message()));
+  // What dead recorders left: their batches, finished or rolled back...
+  for (const auto& e : std::filesystem::directory_iterator(dir_, ec)) {
+    const std::string name = e.path().filename().string();
+    const long pid = name.starts_with(kBatchPrefix) ? pid_after(name, kBatchPrefix) : 0;
+    if (pid == 0 || !e.is_directory(ec) || process_alive(pid)) continue;
+    if (std::filesystem::exists(e.path() / kManifest, ec)) {
+      const auto files = manifest_of(e.path());
+      move_into_place(e.path(), dir_, files);
+      recovered_.push_back(fmt::format("{}: finished a batch of {} files that process {} was committing when it died",
+                                       dir_.string(), files.size(), pid));
+    } else {
+      std::size_t n = 0;
+      for (auto it = std::filesystem::recursive_directory_iterator(e.path(), ec);
+           !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec))
+        n += it->is_regular_file(ec) ? 1 : 0;
+      std::filesystem::remove_all(e.path(), ec);
+      recovered_.push_back(fmt::format("{}: removed an unfinished batch of {} files left by process {} (it died "
+                                       "before committing: none of that run's templates were stored)",
+                                       dir_.string(), n, pid));
+    }
+  }
+  // ...and the temporary files of dead writers.
+  std::size_t stale = 0;
+  for (auto it = std::filesystem::recursive_directory_iterator(dir_, ec);
+       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->is_directory(ec) && it->path().filename().string().starts_with(".")) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    const long pid = pid_after(it->path().filename().string(), ".tmp.");
+    if (pid > 0 && it->is_regular_file(ec) && !process_alive(pid) && std::filesystem::remove(it->path(), ec)) ++stale;
+  }
+  if (stale > 0)
+    recovered_.push_back(fmt::format("{}: removed {} temporary files of processes no longer running", dir_.string(), stale));
+
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch()).count();
+  staging_ = dir_ / fmt::format("{}{}-{:x}", kBatchPrefix, ::getpid(), ns);
+  std::filesystem::create_directories(staging_, ec);
+  if (ec) throw Error(fmt::format("{}: cannot create a staging directory: {}", staging_.string(), ec.message()));
+}
+
+TemplateBatch::~TemplateBatch() {
+  if (committed_) return;
+  std::error_code ec;
+  std::filesystem::remove_all(staging_, ec);
+}
+
+std::filesystem::path TemplateBatch::stage(const std::filesystem::path& final_path) {
+  const std::filesystem::path rel = final_path.lexically_relative(dir_);
+  if (rel.empty() || rel.is_absolute() || *rel.begin() == "..")
+    throw Error(fmt::format("{}: not inside the template store {}", final_path.string(), dir_.string()));
+  staged_.push_back(rel);
+  const auto staged = staging_ / rel;
+  std::error_code ec;
+  std::filesystem::create_directories(staged.parent_path(), ec);
+  return staged;
+}
+
+void TemplateBatch::commit() {
+  // Reference clouds before the templates that name them, for a reader looking meanwhile.
+  std::stable_partition(staged_.begin(), staged_.end(), [](const auto& p) { return p.extension() != ".yaml"; });
+  std::string manifest;
+  for (const auto& rel : staged_) manifest += rel.string() + "\n";
+  write_file_atomically(staging_ / kManifest, manifest);  // from here on the batch is stored
+  committed_ = true;
+  move_into_place(staging_, dir_, staged_);
 }
 
 }  // namespace cbostm

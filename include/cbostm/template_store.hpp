@@ -69,4 +69,35 @@ class TemplateStore {
   bool loaded_ = false;
 };
 
+// One recording run's files, all stored or none (docs/templates.md#batches). Files are written
+// under a hidden staging directory DIR/.batch-<pid>-<n>/ mirroring their final paths; commit()
+// writes a MANIFEST there last, then moves each file into place and removes the directory. A
+// batch destroyed without commit() is removed. Readers of the store never look into hidden
+// directories.
+//
+// Opening a batch also repairs what dead processes left in the store (same host): a batch
+// without MANIFEST is removed (it never finished staging), one with MANIFEST is moved into place
+// (it died while committing), and temporary files `*.tmp.<pid>` of processes no longer running
+// are deleted. recovered() says what was done, one line each, for the caller to print.
+class TemplateBatch {
+ public:
+  explicit TemplateBatch(const std::filesystem::path& store_dir);
+  ~TemplateBatch();
+  TemplateBatch(const TemplateBatch&) = delete;
+  TemplateBatch& operator=(const TemplateBatch&) = delete;
+
+  // Where to write the file that is to end up at `final_path` (inside the store directory).
+  [[nodiscard]] std::filesystem::path stage(const std::filesystem::path& final_path);
+  // Moves every staged file into place. Throws cbostm::Error (the batch is then finished by the
+  // next TemplateBatch on the store).
+  void commit();
+  [[nodiscard]] const std::vector<std::string>& recovered() const { return recovered_; }
+
+ private:
+  std::filesystem::path dir_, staging_;
+  std::vector<std::filesystem::path> staged_;  // relative to dir_
+  std::vector<std::string> recovered_;
+  bool committed_ = false;
+};
+
 }  // namespace cbostm

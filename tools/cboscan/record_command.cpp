@@ -63,24 +63,30 @@ void run(const RecordOptions& o) {
       fmt::print(stderr, "cboscan: warning: {}: only {} points in the area of {} (min_area_points {})\n",
                  path.string(), recorded.back().points, object.id, object.min_area_points);
   }
+  // All of this run's files are stored, or none (docs/templates.md#batches).
+  cbostm::TemplateBatch batch(store.dir());
+  for (const auto& note : batch.recovered()) fmt::print(stderr, "cboscan: record: {}\n", note);
   std::filesystem::path model_copy;  // one copy of the model, named by every template of this run
+  std::vector<std::string> lines;
   for (std::size_t i = 0; i < recorded.size(); ++i) {
     cbostm::Template& t = recorded[i];
     const auto file = store.path_for(t);
     if (o.reference) {  // the cloud first, so a template never names a missing file
-      t.reference = std::filesystem::path(file).replace_extension(".reference.pcd");
+      t.reference = batch.stage(std::filesystem::path(file).replace_extension(".reference.pcd"));
       cbostm::write_reference_cloud(t.reference, references[i], W_T_O);
     } else if (model) {
       if (model_copy.empty()) {
-        model_copy = std::filesystem::path(file).replace_extension(".model.pcd");
+        model_copy = batch.stage(std::filesystem::path(file).replace_extension(".model.pcd"));
         cbostm::write_reference_model(model_copy, *model, W_T_O);
       }
       t.reference = model_copy;
     }
-    cbostm::write_template_file(file, t);
-    fmt::print("recorded {} {} from {}: {} of {} cells occupied, {} points -> {}\n", t.object_id, t.label, t.source,
-               t.bits.count(), t.bits.size(), t.points, file.string());
+    cbostm::write_template_file(batch.stage(file), t);
+    lines.push_back(fmt::format("recorded {} {} from {}: {} of {} cells occupied, {} points -> {}\n", t.object_id,
+                                t.label, t.source, t.bits.count(), t.bits.size(), t.points, file.string()));
   }
+  batch.commit();
+  for (const auto& line : lines) fmt::print("{}", line);
   // While the robot is still there: say so when one template alone now sets the `auto` threshold.
   const auto& rule = object.reject_below;
   if (rule.kind == cbostm::RejectRule::Kind::automatic ||
