@@ -14,6 +14,9 @@ namespace cbostm {
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   std::error_code ec;
+  // Checked first: rename(2) onto a directory fails only after the whole file was written.
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(fmt::format("{}: is a directory; give a file name", path.string()));
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
   if (ec) throw Error(fmt::format("{}: cannot create directory: {}", path.string(), ec.message()));
   const std::filesystem::path tmp = path.string() + fmt::format(".tmp.{}", ::getpid());
@@ -29,8 +32,9 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   }
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
+    const std::string why = ec.message();  // before remove() reuses ec
     std::filesystem::remove(tmp, ec);
-    throw Error(fmt::format("{}: cannot move the finished file into place: {}", path.string(), ec.message()));
+    throw Error(fmt::format("{}: cannot move the finished file into place: {}", path.string(), why));
   }
 }
 

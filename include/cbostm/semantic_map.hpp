@@ -87,6 +87,10 @@ class SemanticMap {
 
   // Opens (read_write: creates) the database and migrates it to kSchemaVersion. Throws
   // cbostm::Error naming the file for a file that is not a map, or one from a newer schema.
+  // read_write: one writer per map, held by a lock on MAP.lock for the life of the object (a second
+  // one is told which process holds it), and the map is checked (PRAGMA quick_check): a damaged
+  // one is refused. read_only: waits a few seconds for a map being created; in a directory it may
+  // not write to (read-only media) a map closed cleanly (no MAP-wal) is opened immutable.
   explicit SemanticMap(const std::filesystem::path& path, Access access = Access::read_write);
   ~SemanticMap();
   SemanticMap(const SemanticMap&) = delete;

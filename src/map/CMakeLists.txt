@@ -3,6 +3,7 @@ target_sources(cbostm PRIVATE
   anomaly.cpp
   map_doc.cpp
   map_export.cpp
+  map_lock.cpp
   map_schema.cpp
   patrol_input.cpp
   patrol_runner.cpp

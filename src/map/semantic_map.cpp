@@ -1,5 +1,6 @@
 #include <cbostm/semantic_map.hpp>
 
+#include "map/map_lock.hpp"
 #include "map/map_schema.hpp"
 #include "map/sqlite_util.hpp"
 
@@ -9,7 +10,11 @@
 #include <fmt/core.h>
 #include <fmt/format.h>
 
+#include <chrono>
+#include <cctype>
 #include <sstream>
+#include <thread>
+#include <unistd.h>
 
 namespace cbostm {
 
@@ -17,6 +22,7 @@ using map_detail::exec;
 using map_detail::Statement;
 
 struct SemanticMap::Db {
+  std::optional<map_detail::WriterLock> lock;  // released after the connection is closed
   sqlite3* conn = nullptr;
   ~Db() { sqlite3_close_v2(conn); }
 };
@@ -116,29 +122,88 @@ MapAlert alert_from(const Statement& s) {
 
 }  // namespace
 
+namespace {
+
+bool directory_writable(const std::filesystem::path& file) {
+  const std::filesystem::path dir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+  return ::access(dir.c_str(), W_OK) == 0;
+}
+
+// An SQLite "file:" URI of `file`, percent-encoding every byte a URI could read otherwise.
+std::string file_uri(const std::filesystem::path& file) {
+  std::string out = "file:";
+  for (const unsigned char c : std::filesystem::absolute(file).string()) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '.' || c == '_' || c == '~') out += static_cast<char>(c);
+    else out += fmt::format("%{:02X}", c);
+  }
+  return out;
+}
+
+std::int64_t table_count(sqlite3* db, const std::filesystem::path& file) {
+  Statement s(db, file, "SELECT count(*) FROM sqlite_master");
+  return s.step() ? s.int64(0) : 0;
+}
+
+// A damaged page is found before anything is written on top of it.
+void check_not_damaged(sqlite3* db, const std::filesystem::path& file) {
+  std::string verdict;
+  try {
+    Statement s(db, file, "PRAGMA quick_check(1)");
+    if (s.step()) verdict = s.text(0);
+  } catch (const Error& e) {
+    verdict = e.what();
+  }
+  if (verdict != "ok")
+    throw Error(fmt::format("{}: the map is damaged (PRAGMA quick_check: {}); keep it for inspection and start a "
+                            "new map or restore a backup",
+                            file.string(), verdict.substr(0, 200)));
+}
+
+}  // namespace
+
 SemanticMap::SemanticMap(const std::filesystem::path& path, Access access) : path_(path), db_(std::make_unique<Db>()) {
   const bool rw = access == Access::read_write;
   if (!rw && !std::filesystem::exists(path)) throw Error(fmt::format("{}: no such map", path.string()));
-  const int flags = rw ? (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) : SQLITE_OPEN_READONLY;
-  if (sqlite3_open_v2(path.c_str(), &db_->conn, flags, nullptr) != SQLITE_OK)
+  if (rw) db_->lock.emplace(path);
+  // Read-only media: SQLite cannot create MAP-shm there, but a map closed cleanly (its WAL
+  // checkpointed and gone) is whole in MAP itself and can be read as immutable.
+  std::filesystem::path wal = path;
+  wal += "-wal";
+  const bool immutable = !rw && !directory_writable(path) && !std::filesystem::exists(wal);
+  const int flags = rw ? (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE)
+                       : SQLITE_OPEN_READONLY | (immutable ? SQLITE_OPEN_URI : 0);
+  const std::string name = immutable ? file_uri(path) + "?immutable=1" : path.string();
+  if (sqlite3_open_v2(name.c_str(), &db_->conn, flags, nullptr) != SQLITE_OK)
     map_detail::fail(db_->conn, path, "cannot open the map");
   // A reader (cboscan map) and the patrol writing may meet; wait for each other rather than fail.
   sqlite3_busy_timeout(db_->conn, 10000);
   if (rw) {
-      // WAL: readers never block the patrol; FULL: a committed frame survives power loss too.
-      exec(db_->conn, path, "PRAGMA journal_mode = WAL");
-      exec(db_->conn, path, "PRAGMA synchronous = FULL");
-      exec(db_->conn, path, "PRAGMA foreign_keys = ON");
-      map_detail::migrate(db_->conn, path);
-    } else {
-      const int v = map_detail::user_version(db_->conn, path);
-      if (v == 0) throw Error(fmt::format("{}: not a semantic map (no schema version)", path.string()));
-      if (v > map_detail::latest_schema_version())
-        throw Error(fmt::format("{}: map schema version {} is newer than this cboscan knows ({})", path.string(), v,
-                                map_detail::latest_schema_version()));
-      if (v < map_detail::latest_schema_version())
-        throw Error(fmt::format("{}: map schema version {} is older than {}; `cboscan patrol` on it migrates it",
-                                path.string(), v, map_detail::latest_schema_version()));
+    // WAL: readers never block the patrol; FULL: a committed frame survives power loss too.
+    exec(db_->conn, path, "PRAGMA journal_mode = WAL");
+    exec(db_->conn, path, "PRAGMA synchronous = FULL");
+    exec(db_->conn, path, "PRAGMA foreign_keys = ON");
+    check_not_damaged(db_->conn, path);
+    map_detail::migrate(db_->conn, path);
+  } else {
+    int v = map_detail::user_version(db_->conn, path);
+    // A patrol creating the map commits its whole schema at once; until then the file is empty.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (v == 0 && table_count(db_->conn, path) == 0 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      v = map_detail::user_version(db_->conn, path);
+    }
+    if (v == 0)
+      throw Error(table_count(db_->conn, path) == 0
+                      ? fmt::format("{}: not a semantic map: an empty database, still empty after 5 s (a patrol "
+                                    "creating a map fills it at once)",
+                                    path.string())
+                      : fmt::format("{}: not a semantic map (no schema version)", path.string()));
+    if (v > map_detail::latest_schema_version())
+      throw Error(fmt::format("{}: map schema version {} is newer than this cboscan knows ({})", path.string(), v,
+                              map_detail::latest_schema_version()));
+    if (v < map_detail::latest_schema_version())
+      throw Error(fmt::format("{}: map schema version {} is older than {}; `cboscan patrol` on it migrates it",
+                              path.string(), v, map_detail::latest_schema_version()));
   }
 }
 
