@@ -3,9 +3,12 @@
 // of its templates keeps a reference cloud, its pose (ObjectPoser), feed the anomaly detector, and
 // commit the frame, its observations, the alerts and the detector's tracks to the semantic map in
 // one transaction. A frame the map already holds is skipped, so a patrol restarted on the same
-// inputs after a crash counts nothing twice. Memory does not grow with the run: the only state kept
-// is one track per object (and one pose estimator per reference file). Used by `cboscan patrol`
-// (docs/patrol.md).
+// inputs after a crash counts nothing twice. Crash-only: before a frame is read, an attempt is
+// committed to the map and it is forgotten when the frame's result is; a frame whose attempts
+// reach kMaxAttempts (the process died on it that often: a reader crash, the OOM killer) is
+// recorded as refused and the run goes on, and the same for a template's reference cloud. Memory
+// does not grow with the run: the only state kept is one track per object (and one pose estimator
+// per reference file). Used by `cboscan patrol` (docs/patrol.md).
 #include <cbostm/anomaly.hpp>
 #include <cbostm/classifier.hpp>
 #include <cbostm/object_pose.hpp>
@@ -14,6 +17,7 @@
 #include <cbostm/site.hpp>
 #include <cbostm/template_store.hpp>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +43,10 @@ struct PatrolOutcome {
 
 class PatrolRunner {
  public:
+  // Deaths of the process on one frame (or reference cloud) before it is refused. 2, not 1: a
+  // patrol killed once by an operator or a power cut in the middle of a good frame retries it.
+  static constexpr int kMaxAttempts = 2;
+
   // All four must outlive the runner. Restores the detector's tracks from the map.
   PatrolRunner(const Site& site, TemplateStore& store, SemanticMap& map, PatrolConfig config = {});
 
@@ -46,8 +54,9 @@ class PatrolRunner {
   // Returns true if it reloaded.
   bool refresh_templates();
 
-  // Never throws for bad input in the frame (unreadable, nothing in view, unknown robot): the frame is
-  // recorded as skipped with the reason. Throws cbostm::Error when the map cannot be written.
+  // Never throws for bad input in the frame (unreadable, nothing in view, unknown robot, a reader or
+  // classifier failure of any kind): the frame is recorded as skipped with the reason. Throws
+  // cbostm::Error when the map cannot be written.
   PatrolOutcome process(const PatrolFrameInfo& frame);
   // Records a frame refused before it could be read (e.g. a malformed sidecar).
   PatrolOutcome skip(const std::filesystem::path& frame, double stamp, const std::string& reason);
@@ -58,6 +67,9 @@ class PatrolRunner {
 
  private:
   void restore_tracks();  // the detector as the map has it (at start, and after a failed commit)
+  // Reads the reference cloud of `t` for `spec` once per process and file version, the attempt
+  // counted in the map; returns why it cannot be used, or "" when it can.
+  std::string load_reference(const ObjectSpec& spec, const Template& t);
   // Sets c.pose when the object has a reference cloud; returns the W_T_O that reference was recorded
   // at (where the object belongs), or nullopt with `why` set when there is a reference but no pose.
   std::optional<Eigen::Isometry3d> estimate_pose(Classification& c, const ObjectSpec& spec, const Frame& frame,
@@ -70,6 +82,7 @@ class PatrolRunner {
   std::optional<SiteClassifier> classifier_;  // rebuilt when the store reloads, for fresh thresholds
   AnomalyDetector detector_;
   ObjectPoser poser_;
+  std::map<std::string, std::string> references_;  // attempt subject + object -> why unusable ("" = loaded)
 };
 
 // The key the map knows a frame by: its absolute, lexically normal path.

@@ -82,7 +82,7 @@ struct MapCounts {
 
 class SemanticMap {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
   enum class Access { read_write, read_only };
 
   // Opens (read_write: creates) the database and migrates it to kSchemaVersion. Throws
@@ -110,6 +110,14 @@ class SemanticMap {
   // A raised event adds an alert; a cleared one closes the open alert of its object and kind.
   std::int64_t apply(const AlertEvent& event);
   void save_track(const std::string& object_id, const ObjectTrack& track);
+
+  // Crash-only bookkeeping (docs/patrol.md): work begun and not finished when the process died.
+  // begin_attempt adds one to the count of `subject` and commits it (outside transaction(), before
+  // the work), without waiting for the disk: power lost just then costs one more attempt, never a
+  // frame. end_attempt forgets it (call it in the transaction that records the work's result).
+  [[nodiscard]] int attempts(const std::string& subject) const;
+  void begin_attempt(const std::string& subject);
+  void end_attempt(const std::string& subject);
 
   [[nodiscard]] bool has_frame(const std::string& path, double stamp) const;
   [[nodiscard]] std::map<std::string, ObjectTrack> load_tracks() const;

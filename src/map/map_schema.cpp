@@ -82,7 +82,20 @@ ALTER TABLE observations ADD COLUMN truth TEXT NOT NULL DEFAULT '';
 ALTER TABLE objects ADD COLUMN reference_pose TEXT NOT NULL DEFAULT '';
 )sql";
 
-constexpr std::array<const char*, 2> kMigrations = {kV1, kV2};
+// Version 3: work the patrol started and had not finished when its process died (crash-only
+// patrol: docs/patrol.md). `subject` is "frame PATH @ STAMP" or "reference PATH SIZE MTIME"; a row
+// is added, committed, before the work and deleted in the transaction that records its result.
+constexpr const char* kV3 = R"sql(
+CREATE TABLE attempts (
+  subject TEXT PRIMARY KEY,
+  count INTEGER NOT NULL,
+  pid INTEGER NOT NULL,
+  host TEXT NOT NULL DEFAULT '',
+  started REAL NOT NULL
+);
+)sql";
+
+constexpr std::array<const char*, 3> kMigrations = {kV1, kV2, kV3};
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <system_error>
 
 namespace cbostm {
 
@@ -21,6 +22,23 @@ const char* to_string(PatrolOutcome::Status s) {
 std::string patrol_frame_key(const std::filesystem::path& frame) {
   return std::filesystem::absolute(frame).lexically_normal().string();
 }
+
+namespace {
+
+std::string frame_attempt_subject(const std::string& key, double stamp) {
+  return fmt::format("frame {} @ {:.17g}", key, stamp);
+}
+
+// A reference file re-recorded in place is a new subject: its earlier deaths do not count.
+std::string reference_attempt_subject(const std::filesystem::path& reference) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(reference, ec);
+  const auto mtime = std::filesystem::last_write_time(reference, ec);
+  return fmt::format("reference {} {} {}", patrol_frame_key(reference), ec ? 0 : size,
+                     ec ? 0 : mtime.time_since_epoch().count());
+}
+
+}  // namespace
 
 PatrolRunner::PatrolRunner(const Site& site, TemplateStore& store, SemanticMap& map, PatrolConfig config)
     : site_(site), store_(store), map_(map), config_(std::move(config)), detector_(site, config_.clock) {
@@ -59,14 +77,39 @@ std::optional<Eigen::Isometry3d> PatrolRunner::estimate_pose(Classification& c, 
       why = fmt::format("no reference of '{}' (the closed leaf) recorded", spec.labels.front());
     return std::nullopt;
   }
+  why = load_reference(spec, *chosen);
+  if (!why.empty()) return std::nullopt;
   try {
     why = poser_.attach(c, spec, {chosen}, frame, W_T_S);
     if (why.empty()) return poser_.reference_pose(spec, *chosen);
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {
     why = e.what();
   }
   c.pose.reset();
   return std::nullopt;
+}
+
+std::string PatrolRunner::load_reference(const ObjectSpec& spec, const Template& t) {
+  const std::string subject = reference_attempt_subject(t.reference);
+  const auto known = references_.find(subject + "\n" + spec.id);
+  if (known != references_.end()) return known->second;
+  std::string why;
+  if (std::error_code ec; !std::filesystem::is_regular_file(t.reference, ec)) {
+    why = fmt::format("reference {}: not a regular file{}", t.reference.string(), ec ? ": " + ec.message() : std::string());
+  } else if (const int died = map_.attempts(subject); died >= kMaxAttempts) {
+    why = fmt::format("reference {}: refused: the process died while reading it {} times; record it again",
+                      t.reference.string(), died);
+  } else {
+    map_.begin_attempt(subject);
+    try {
+      (void)poser_.reference_pose(spec, t);
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    map_.transaction([&] { map_.end_attempt(subject); });
+  }
+  references_[subject + "\n" + spec.id] = why;
+  return why;
 }
 
 PatrolOutcome PatrolRunner::skip(const std::filesystem::path& frame, double stamp, const std::string& reason) {
@@ -83,7 +126,10 @@ PatrolOutcome PatrolRunner::skip(const std::filesystem::path& frame, double stam
   f.stamp = stamp;
   f.status = "skipped";
   f.reason = reason;
-  map_.transaction([&] { (void)map_.add_frame(f); });
+  map_.transaction([&] {
+    map_.end_attempt(frame_attempt_subject(key, stamp));
+    (void)map_.add_frame(f);
+  });
   return out;
 }
 
@@ -94,6 +140,18 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
     out.status = PatrolOutcome::Status::already_in_map;
     return out;
   }
+  // Committed before the frame is touched: if the process dies on it, the next run knows.
+  const std::string attempt = frame_attempt_subject(key, info.stamp);
+  if (const int died = map_.attempts(attempt); died >= kMaxAttempts)
+    return skip(info.path, info.stamp,
+                fmt::format("{}: refused: the process died while reading or classifying it {} times", info.path.string(),
+                            died));
+  // A FIFO or a device would block the patrol or never end: a hung patrol is not restarted.
+  if (std::error_code ec; !std::filesystem::is_regular_file(info.path, ec))
+    return skip(info.path, info.stamp,
+                fmt::format("{}: not a regular file{}", info.path.string(), ec ? ": " + ec.message() : std::string()));
+  map_.begin_attempt(attempt);
+
   std::string robot = !info.robot.empty() ? info.robot : config_.default_robot;
   if (robot.empty()) {
     // "<robot>_<stamp>.pcd" names its robot when the prefix is one of the site's robots.
@@ -117,9 +175,16 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
     }
   } catch (const Error& e) {
     return skip(info.path, info.stamp, e.what());
+  } catch (const std::exception& e) {  // e.g. std::bad_alloc from a frame claiming too many points
+    return skip(info.path, info.stamp, fmt::format("{}: cannot be read: {}", info.path.string(), e.what()));
   }
 
-  std::vector<Classification> results = classifier_->classify(frame, W_T_S);
+  std::vector<Classification> results;
+  try {
+    results = classifier_->classify(frame, W_T_S);
+  } catch (const std::exception& e) {
+    return skip(info.path, info.stamp, fmt::format("{}: cannot be classified: {}", info.path.string(), e.what()));
+  }
   if (results.empty()) {
     const bool any_templates = !store_.all().empty();
     return skip(info.path, info.stamp,
@@ -141,6 +206,7 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
   try {
     map_.transaction([&] {
       out.events.clear();
+      map_.end_attempt(attempt);
       MapFrame f;
       f.path = key;
       f.stamp = info.stamp;

@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cctype>
+#include <ctime>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
@@ -304,6 +305,38 @@ void SemanticMap::save_track(const std::string& object_id, const ObjectTrack& tr
   Statement ref(db_->conn, path_, "UPDATE objects SET reference_pose = ?2 WHERE id = ?1");
   ref.bind(1, object_id).bind(2, track.reference ? pose_text(*track.reference) : std::string());
   ref.run();
+}
+
+int SemanticMap::attempts(const std::string& subject) const {
+  Statement s(db_->conn, path_, "SELECT count FROM attempts WHERE subject = ?1");
+  s.bind(1, subject);
+  return s.step() ? static_cast<int>(s.int64(0)) : 0;
+}
+
+void SemanticMap::begin_attempt(const std::string& subject) {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  Statement s(db_->conn, path_,
+              "INSERT INTO attempts (subject, count, pid, host, started) VALUES (?1, 1, ?2, ?3, ?4) "
+              "ON CONFLICT (subject) DO UPDATE SET count = count + 1, pid = ?2, host = ?3, started = ?4");
+  s.bind(1, subject).bind(2, static_cast<std::int64_t>(::getpid())).bind(3, std::string(host));
+  s.bind(4, static_cast<double>(std::time(nullptr)));
+  // NORMAL: in WAL mode the commit is safe from a crash of the process, which is what this row is
+  // for; the next FULL commit (the frame's) takes it to the disk too. 0.33 ms instead of 2.7 here.
+  exec(db_->conn, path_, "PRAGMA synchronous = NORMAL");
+  try {
+    transaction([&] { s.run(); });
+  } catch (...) {
+    exec(db_->conn, path_, "PRAGMA synchronous = FULL");
+    throw;
+  }
+  exec(db_->conn, path_, "PRAGMA synchronous = FULL");
+}
+
+void SemanticMap::end_attempt(const std::string& subject) {
+  Statement s(db_->conn, path_, "DELETE FROM attempts WHERE subject = ?1");
+  s.bind(1, subject);
+  s.run();
 }
 
 bool SemanticMap::has_frame(const std::string& path, double stamp) const {

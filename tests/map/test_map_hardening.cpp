@@ -5,11 +5,11 @@
 #include <cbostm/semantic_map.hpp>
 #include <cbostm/site.hpp>
 
+#include "map_rows.hpp"
 #include "run_command.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -113,16 +113,9 @@ TEST_F(MapHardening, ADamagedPageIsRefusedOnOpenForWriting) {
   const auto size = std::filesystem::file_size(db);
   ASSERT_GT(size, 8u * 4096u);
   // The root page of the frames table, an interior b-tree page with 400 frames in it.
-  long root = 0;
-  {
-    sqlite3* c = nullptr;
-    ASSERT_EQ(sqlite3_open_v2(db.c_str(), &c, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-    sqlite3_stmt* s = nullptr;
-    ASSERT_EQ(sqlite3_prepare_v2(c, "SELECT rootpage FROM sqlite_master WHERE name = 'frames'", -1, &s, nullptr), SQLITE_OK);
-    if (sqlite3_step(s) == SQLITE_ROW) root = sqlite3_column_int64(s, 0);
-    sqlite3_finalize(s);
-    sqlite3_close(c);
-  }
+  const std::string page = cbostm::test::one(db, "SELECT rootpage FROM sqlite_master WHERE name = 'frames'");
+  ASSERT_FALSE(page.empty());
+  const long root = std::stol(page);
   ASSERT_GT(root, 1);
   {
     // Garbage over its cell pointers, as a bad sector or a stray write would leave it.

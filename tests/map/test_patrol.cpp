@@ -5,13 +5,13 @@
 #include <cbostm/patrol_runner.hpp>
 #include <cbostm/recorder.hpp>
 
+#include "map_rows.hpp"
 #include "patrol_scene.hpp"
 #include "run_command.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,6 +22,8 @@
 
 namespace {
 
+using cbostm::test::one;
+using cbostm::test::rows;
 using cbostm::test::run_command;
 using cbostm::test::TempDir;
 
@@ -36,36 +38,6 @@ std::vector<std::string> lines(const std::string& text) {
 }
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-// Rows of a query, each row's columns joined by '|'.
-std::vector<std::string> rows(const std::filesystem::path& db, const std::string& sql) {
-  sqlite3* c = nullptr;
-  std::vector<std::string> out;
-  if (sqlite3_open_v2(db.c_str(), &c, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(c);
-    return out;
-  }
-  sqlite3_busy_timeout(c, 5000);
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(c, sql.c_str(), -1, &s, nullptr) == SQLITE_OK) {
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      std::string row;
-      for (int i = 0; i < sqlite3_column_count(s); ++i) {
-        const auto* t = sqlite3_column_text(s, i);
-        if (i) row += '|';
-        row.append(t ? reinterpret_cast<const char*>(t) : "NULL");
-      }
-      out.push_back(row);
-    }
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(c);
-  return out;
-}
-std::string one(const std::filesystem::path& db, const std::string& sql) {
-  const auto r = rows(db, sql);
-  return r.empty() ? "" : r.front();
-}
 
 class Patrol : public ::testing::Test {
  protected:

@@ -235,7 +235,7 @@ TEST_F(Map, AVersion1MapIsMigratedAndKeepsItsData) {
   EXPECT_THROW(SemanticMap(db, SemanticMap::Access::read_only), cbostm::Error) << "a reader does not migrate";
   {
     SemanticMap map(db);
-    EXPECT_EQ(map.schema_version(), 2);
+    EXPECT_EQ(map.schema_version(), SemanticMap::kSchemaVersion);
     const auto h = map.history("ext_1");
     ASSERT_EQ(h.size(), 1u);
     EXPECT_EQ(h[0].label, "present");
@@ -271,7 +271,7 @@ TEST_F(Map, ExportsParseAndCarryTheCurrentState) {
   (void)frame(map, 2000, "missing", {event(AlertEvent::Type::raised, 2000)});
 
   const std::string json = cbostm::map_export(map, cbostm::MapExportFormat::json);
-  for (const char* key : {"\"schema_version\":2", "\"objects\":[", "\"open_alerts\":[{", "\"kind\":\"missing\"",
+  for (const char* key : {"\"schema_version\":3", "\"objects\":[", "\"open_alerts\":[{", "\"kind\":\"missing\"",
                           "\"last_seen_by\":\"r1\"", "\"state\":\"missing\""})
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
 
@@ -279,7 +279,7 @@ TEST_F(Map, ExportsParseAndCarryTheCurrentState) {
   std::filesystem::create_directories(yaml_path.parent_path());
   cbostm::write_map_export(map, cbostm::MapExportFormat::yaml, yaml_path);
   const YAML::Node y = YAML::LoadFile(yaml_path.string());
-  EXPECT_EQ(y["schema_version"].as<int>(), 2);
+  EXPECT_EQ(y["schema_version"].as<int>(), SemanticMap::kSchemaVersion);
   ASSERT_EQ(y["objects"].size(), 2u);
   EXPECT_EQ(y["objects"][0]["id"].as<std::string>(), "ext_1");
   EXPECT_EQ(y["objects"][0]["state"].as<std::string>(), "missing");
