@@ -20,7 +20,8 @@ const std::string kJsonCheck = " | python3 -c 'import json, sys; json.loads(sys.
 TEST(HostileNames, MetricsJsonIsValidWithLatin1Labels) {
   TempDir dir;
   dir.write("p.csv", "model,truth,predicted\ndoor,ferm\xe9,ferm\xe9\ndoor,ouvert,ferm\xe9\ndoor,\xff\xfe,ouvert\n");
-  const auto r = run_command(kCboscan + " metrics --json " + (dir / "p.csv").string() + kJsonCheck);
+  // In parentheses: run_command's redirections (stdin from /dev/null) must not reach the pipe.
+  const auto r = run_command("(" + kCboscan + " metrics --json " + (dir / "p.csv").string() + kJsonCheck + ")");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
 }
 

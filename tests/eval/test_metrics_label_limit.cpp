@@ -42,7 +42,8 @@ TEST(MetricsLabelLimit, TheReaderNamesTheFileAndTheLine) {
 
 TEST(MetricsLabelLimit, ComputeRefusesBeforeAllocating) {
   std::vector<Prediction> p(300);
-  for (std::size_t i = 0; i < p.size(); ++i) p[i] = {"f" + std::to_string(i), "o", "door", "l" + std::to_string(i), "x"};
+  // Labels "0".."299" (not "l" + std::to_string(i): GCC 12 warns falsely about it, -Wrestrict).
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = {std::to_string(i), "o", "door", std::to_string(i), "x"};
   EXPECT_THROW((void)compute_metrics(p), Error);
   EXPECT_EQ(compute_metrics(p, {}, 400).models.at(0).labels.size(), 301u);
 }
