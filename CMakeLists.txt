@@ -14,6 +14,8 @@ option(BUILD_SHARED_LIBS "Build libcbostm as a shared library (keeps PCL a priva
 option(CBOSTM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CBOSTM_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(CBOSTM_WARNINGS_AS_ERRORS "Treat warnings in our code as errors" OFF)
+set(CBOSTM_SANITIZE "" CACHE STRING
+    "Sanitizers for every target built here, as for -fsanitize= (e.g. address,undefined); empty = none")
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

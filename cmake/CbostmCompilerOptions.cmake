@@ -26,3 +26,11 @@ function(cbostm_link_pcl target)
   target_compile_definitions(${target} PRIVATE ${PCL_DEFINITIONS})
   target_link_libraries(${target} PRIVATE ${PCL_LIBRARIES})
 endfunction()
+
+# Sanitizers apply to every target of the tree (library, tools, tests), not only ours, so that a
+# test's own buffers are checked too; a finding stops the process (no recovery) so that ctest
+# reports it as a failure. tools/sanitize.sh runs the suite this way.
+if(CBOSTM_SANITIZE)
+  add_compile_options(-fsanitize=${CBOSTM_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${CBOSTM_SANITIZE})
+endif()
