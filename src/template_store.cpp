@@ -336,29 +336,33 @@ TemplateBatch::TemplateBatch(const std::filesystem::path& store_dir) : dir_(stor
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) throw Error(fmt::format("{}: cannot create the template store: {}", dir_.string(), ec.message()));
-  // What dead recorders left: their batches, finished or rolled back...
+  // What dead recorders left: their batches, finished or rolled back... (listed first: the
+  // directory changes as they are repaired)
+  std::vector<std::pair<std::filesystem::path, long>> dead_batches;
   for (const auto& e : std::filesystem::directory_iterator(dir_, ec)) {
     const std::string name = e.path().filename().string();
     const long pid = name.starts_with(kBatchPrefix) ? pid_after(name, kBatchPrefix) : 0;
-    if (pid == 0 || !e.is_directory(ec) || process_alive(pid)) continue;
-    if (std::filesystem::exists(e.path() / kManifest, ec)) {
-      const auto files = manifest_of(e.path());
-      move_into_place(e.path(), dir_, files);
+    if (pid != 0 && e.is_directory(ec) && !process_alive(pid)) dead_batches.emplace_back(e.path(), pid);
+  }
+  for (const auto& [batch, pid] : dead_batches) {
+    if (std::filesystem::exists(batch / kManifest, ec)) {
+      const auto files = manifest_of(batch);
+      move_into_place(batch, dir_, files);
       recovered_.push_back(fmt::format("{}: finished a batch of {} files that process {} was committing when it died",
                                        dir_.string(), files.size(), pid));
     } else {
       std::size_t n = 0;
-      for (auto it = std::filesystem::recursive_directory_iterator(e.path(), ec);
+      for (auto it = std::filesystem::recursive_directory_iterator(batch, ec);
            !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec))
         n += it->is_regular_file(ec) ? 1 : 0;
-      std::filesystem::remove_all(e.path(), ec);
+      std::filesystem::remove_all(batch, ec);
       recovered_.push_back(fmt::format("{}: removed an unfinished batch of {} files left by process {} (it died "
                                        "before committing: none of that run's templates were stored)",
                                        dir_.string(), n, pid));
     }
   }
   // ...and the temporary files of dead writers.
-  std::size_t stale = 0;
+  std::vector<std::filesystem::path> stale_files;
   for (auto it = std::filesystem::recursive_directory_iterator(dir_, ec);
        !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
     if (it->is_directory(ec) && it->path().filename().string().starts_with(".")) {
@@ -366,8 +370,10 @@ TemplateBatch::TemplateBatch(const std::filesystem::path& store_dir) : dir_(stor
       continue;
     }
     const long pid = pid_after(it->path().filename().string(), ".tmp.");
-    if (pid > 0 && it->is_regular_file(ec) && !process_alive(pid) && std::filesystem::remove(it->path(), ec)) ++stale;
+    if (pid > 0 && it->is_regular_file(ec) && !process_alive(pid)) stale_files.push_back(it->path());
   }
+  std::size_t stale = 0;
+  for (const auto& f : stale_files) stale += std::filesystem::remove(f, ec) ? 1 : 0;
   if (stale > 0)
     recovered_.push_back(fmt::format("{}: removed {} temporary files of processes no longer running", dir_.string(), stale));
 

@@ -31,11 +31,11 @@ std::string frame_attempt_subject(const std::string& key, double stamp) {
 
 // A reference file re-recorded in place is a new subject: its earlier deaths do not count.
 std::string reference_attempt_subject(const std::filesystem::path& reference) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(reference, ec);
-  const auto mtime = std::filesystem::last_write_time(reference, ec);
-  return fmt::format("reference {} {} {}", patrol_frame_key(reference), ec ? 0 : size,
-                     ec ? 0 : mtime.time_since_epoch().count());
+  std::error_code size_ec, time_ec;
+  const auto size = std::filesystem::file_size(reference, size_ec);
+  const auto mtime = std::filesystem::last_write_time(reference, time_ec);
+  return fmt::format("reference {} {} {}", patrol_frame_key(reference), size_ec ? 0 : size,
+                     time_ec ? 0 : mtime.time_since_epoch().count());
 }
 
 }  // namespace
