@@ -3,6 +3,7 @@
 #include <cbostm/site.hpp>
 #include <cbostm/template_store.hpp>
 
+#include "error_of.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 
 namespace {
 
+using cbostm::test::error_of;
 using cbostm::test::TempDir;
 
 const char* kSite = R"(objects:
@@ -42,15 +44,6 @@ std::string slurp(const std::filesystem::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::string error_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const cbostm::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 TEST(Templates, FileRoundTripsAndIsReadable) {

@@ -5,16 +5,17 @@
 #include <cbostm/site.hpp>
 #include <cbostm/template_store.hpp>
 
+#include "error_of.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <functional>
 #include <sstream>
 
 namespace {
 
+using cbostm::test::error_of;
 using cbostm::test::TempDir;
 
 const char* kSite = R"(objects:
@@ -24,15 +25,6 @@ const char* kSite = R"(objects:
     grid: [7, 5, 10]
     labels: [present, missing, obstructed]
 )";
-
-std::string error_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const cbostm::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 

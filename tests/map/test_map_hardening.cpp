@@ -7,6 +7,7 @@
 
 #include "map_rows.hpp"
 #include "run_command.hpp"
+#include "error_of.hpp"
 #include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
@@ -21,6 +22,7 @@ namespace {
 
 using cbostm::SemanticMap;
 using cbostm::test::run_command;
+using cbostm::test::error_of;
 using cbostm::test::TempDir;
 
 const std::string kCboscan = CBOSTM_CBOSCAN;
@@ -34,15 +36,6 @@ const char* kSite = R"(objects:
 )";
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-std::string error_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const cbostm::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 // A map with `frames` frames of one observation each, closed cleanly.
 void fill(const std::filesystem::path& db, const cbostm::Site& site, int frames) {

@@ -25,6 +25,7 @@ namespace {
 using cbostm::test::one;
 using cbostm::test::rows;
 using cbostm::test::run_command;
+using cbostm::test::spawn;
 using cbostm::test::TempDir;
 
 const std::string kCboscan = CBOSTM_CBOSCAN;
@@ -210,15 +211,6 @@ TEST_F(Patrol, WatchFollowsADirectoryAsFramesArrive) {
 }
 
 // Starts `command` with /bin/sh -c "exec ..." so the pid is cboscan's own.
-pid_t spawn(const std::string& command) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return pid;
-}
-
 TEST_F(Patrol, SigkillMidRunThenRestartLosesNothingAndCountsNothingTwice) {
   TempDir out;
   const auto killed_map = out / "killed.db";

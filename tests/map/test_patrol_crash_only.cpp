@@ -30,20 +30,12 @@ namespace {
 
 using cbostm::test::one;
 using cbostm::test::run_command;
+using cbostm::test::spawn;
 using cbostm::test::TempDir;
 
 const std::string kCboscan = CBOSTM_CBOSCAN;
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-pid_t spawn(const std::string& command) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  return pid;
-}
 
 std::string stamp_name(const char* robot, double stamp, const char* ext) {
   char buf[64];

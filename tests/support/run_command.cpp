@@ -7,6 +7,7 @@
 #include <random>
 #include <sstream>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace cbostm::test {
 namespace {
@@ -30,6 +31,15 @@ CommandResult run_command(const std::string& command) {
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+int spawn(const std::string& command) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
 }
 
 }  // namespace cbostm::test

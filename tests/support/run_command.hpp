@@ -12,4 +12,8 @@ struct CommandResult {
 
 [[nodiscard]] CommandResult run_command(const std::string& command);
 
+// Starts `command` in /bin/sh without waiting for it (for tests that kill it); returns its pid,
+// which is the command's own (exec), or -1.
+[[nodiscard]] int spawn(const std::string& command);
+
 }  // namespace cbostm::test
