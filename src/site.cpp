@@ -26,7 +26,8 @@ bool is_safe_name(const std::string& s) {
 
 void check_name(const yaml::Reader& r, const YAML::Node& at, std::string_view key, const std::string& name) {
   if (!is_safe_name(name))
-    r.fail(at, key, fmt::format("'{}' is not a valid name (use 1-64 letters, digits, '_', '-', '.')", yaml::excerpt(name)));
+    r.fail(at, key,
+           fmt::format("'{}' is not a valid name (use 1-64 letters, digits, '_', '-', '.')", yaml::excerpt(name)));
 }
 
 RobotSpec parse_robot(const yaml::Reader& r, const std::string& name, const YAML::Node& node) {
@@ -182,7 +183,8 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
           o.reject_below.threshold = v;
           continue;
         }
-        if (!o.has_label(label)) r.fail(kv.first, "reject_below", fmt::format("'{}' is not one of the labels", yaml::excerpt(label)));
+        if (!o.has_label(label))
+          r.fail(kv.first, "reject_below", fmt::format("'{}' is not one of the labels", yaml::excerpt(label)));
         const auto [kind, v] = parse_threshold(r, kv.second, "reject_below." + label);
         o.reject_below.per_label.push_back({label, kind, v});
       }
@@ -197,7 +199,8 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
   if (node["on_reject"].IsDefined()) {
     o.on_reject = r.string(node, "on_reject");
     if (o.on_reject != "unknown" && !o.has_label(o.on_reject))
-      r.fail(node["on_reject"], "on_reject", fmt::format("'{}' is not one of the labels, nor unknown", yaml::excerpt(o.on_reject)));
+      r.fail(node["on_reject"], "on_reject",
+             fmt::format("'{}' is not one of the labels, nor unknown", yaml::excerpt(o.on_reject)));
   }
   for (const auto& p : o.reject_below.per_label)
     if (p.label == o.on_reject)
@@ -209,7 +212,9 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
     else if (s == "jaccard") o.scoring = Scoring::jaccard;
     else if (s == "discriminative") o.scoring = Scoring::discriminative;
     else if (s == "auto") o.scoring = Scoring::automatic;
-    else r.fail(node["score"], "score", fmt::format("'{}' is not auto, agreement, jaccard or discriminative", yaml::excerpt(s)));
+    else
+      r.fail(node["score"], "score",
+             fmt::format("'{}' is not auto, agreement, jaccard or discriminative", yaml::excerpt(s)));
   }
   // No limit of its own: kMaxGridCells already keeps its half-cell counts under 17 M.
   if (node["shift_search"].IsDefined()) o.shift_search = r.boolean(node, "shift_search");
@@ -217,7 +222,8 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
     if (!st.IsMap()) r.fail(st, "states", "expected a map label -> state, e.g. { open_45: open }");
     for (const auto& kv : st) {
       const std::string label = kv.first.Scalar();
-      if (!o.has_label(label)) r.fail(kv.first, "states", fmt::format("'{}' is not one of the labels", yaml::excerpt(label)));
+      if (!o.has_label(label))
+        r.fail(kv.first, "states", fmt::format("'{}' is not one of the labels", yaml::excerpt(label)));
       const std::string state = r.as_string(kv.second, "states");
       check_name(r, kv.second, "states", state);
       o.states[label] = state;
@@ -236,7 +242,8 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
         r.fail(a, "hinge.angles", "expected a map of two or more labels -> opening in degrees, e.g. { closed: 0, open: 90 }");
       for (const auto& kv : a) {
         const std::string label = kv.first.Scalar();
-        if (!o.has_label(label)) r.fail(kv.first, "hinge.angles", fmt::format("'{}' is not one of the labels", yaml::excerpt(label)));
+        if (!o.has_label(label))
+          r.fail(kv.first, "hinge.angles", fmt::format("'{}' is not one of the labels", yaml::excerpt(label)));
         const double deg = r.as_number(kv.second, "hinge.angles");
         if (!(std::abs(deg) <= 360.0)) r.fail(kv.second, "hinge.angles", fmt::format("{} is not an angle in degrees", deg));
         hinge.angles.emplace_back(label, deg);

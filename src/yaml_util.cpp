@@ -124,7 +124,8 @@ bool Reader::boolean(const YAML::Node& map, std::string_view key) const {
   const YAML::Node n = required(map, key);
   if (n.IsScalar() && n.Scalar() == "true") return true;
   if (n.IsScalar() && n.Scalar() == "false") return false;
-  fail(n, key, fmt::format("expected true or false, found '{}'", n.IsScalar() ? excerpt(n.Scalar()) : std::string("a list or map")));
+  fail(n, key, fmt::format("expected true or false, found '{}'",
+                           n.IsScalar() ? excerpt(n.Scalar()) : std::string("a list or map")));
 }
 
 Eigen::Vector3d Reader::vec3(const YAML::Node& map, std::string_view key) const {

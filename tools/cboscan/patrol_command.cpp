@@ -72,7 +72,8 @@ class Loop {
     const cbostm::PatrolOutcome r = runner_.process(info);
     count(r, info.path);
     if (!o_.quiet)
-      for (const auto& why : r.no_pose) fmt::print(stderr, "cboscan: patrol: {}\n", cbostm::one_line(info.path.string() + ": " + why));
+      for (const auto& why : r.no_pose)
+        fmt::print(stderr, "cboscan: patrol: {}\n", cbostm::one_line(info.path.string() + ": " + why));
     for (const auto& e : r.events) emit(e, info.path.string());
   }
 
