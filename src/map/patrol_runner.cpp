@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <system_error>
 
 namespace cbostm {
 
@@ -21,6 +22,23 @@ const char* to_string(PatrolOutcome::Status s) {
 std::string patrol_frame_key(const std::filesystem::path& frame) {
   return std::filesystem::absolute(frame).lexically_normal().string();
 }
+
+namespace {
+
+std::string frame_attempt_subject(const std::string& key, double stamp) {
+  return fmt::format("frame {} @ {:.17g}", key, stamp);
+}
+
+// A reference file re-recorded in place is a new subject: its earlier deaths do not count.
+std::string reference_attempt_subject(const std::filesystem::path& reference) {
+  std::error_code size_ec, time_ec;
+  const auto size = std::filesystem::file_size(reference, size_ec);
+  const auto mtime = std::filesystem::last_write_time(reference, time_ec);
+  return fmt::format("reference {} {} {}", patrol_frame_key(reference), size_ec ? 0 : size,
+                     time_ec ? 0 : mtime.time_since_epoch().count());
+}
+
+}  // namespace
 
 PatrolRunner::PatrolRunner(const Site& site, TemplateStore& store, SemanticMap& map, PatrolConfig config)
     : site_(site), store_(store), map_(map), config_(std::move(config)), detector_(site, config_.clock),
@@ -41,6 +59,32 @@ bool PatrolRunner::refresh_templates() {
   return inspector_.refresh();  // recomputes the `auto` thresholds from the new templates
 }
 
+void PatrolRunner::load_references() {
+  for (const Template& t : store_.all()) {
+    if (t.reference.empty()) continue;
+    const ObjectSpec* spec = site_.find_object(t.object_id);
+    if (!spec) continue;
+    const std::string subject = reference_attempt_subject(t.reference);
+    if (!references_seen_.insert(subject + "\n" + spec->id).second) continue;  // this version is known
+    std::string why;
+    if (std::error_code ec; !std::filesystem::is_regular_file(t.reference, ec)) {
+      why = fmt::format("reference {}: not a regular file{}", t.reference.string(), ec ? ": " + ec.message() : std::string());
+    } else if (const int died = map_.attempts(subject); died >= kMaxAttempts) {
+      why = fmt::format("reference {}: refused: the process died while reading it {} times; record it again",
+                        t.reference.string(), died);
+    } else {
+      map_.begin_attempt(subject);
+      try {
+        inspector_.load_reference(*spec, t);
+      } catch (const std::exception& e) {
+        why = e.what();
+      }
+      map_.transaction([&] { map_.end_attempt(subject); });
+    }
+    if (!why.empty()) inspector_.refuse_reference(t.reference, why);
+  }
+}
+
 PatrolOutcome PatrolRunner::skip(const std::filesystem::path& frame, double stamp, const std::string& reason) {
   PatrolOutcome out;
   out.status = PatrolOutcome::Status::skipped;
@@ -55,7 +99,10 @@ PatrolOutcome PatrolRunner::skip(const std::filesystem::path& frame, double stam
   f.stamp = stamp;
   f.status = "skipped";
   f.reason = reason;
-  map_.transaction([&] { (void)map_.add_frame(f); });
+  map_.transaction([&] {
+    map_.end_attempt(frame_attempt_subject(key, stamp));
+    (void)map_.add_frame(f);
+  });
   return out;
 }
 
@@ -66,6 +113,18 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
     out.status = PatrolOutcome::Status::already_in_map;
     return out;
   }
+  // Committed before the frame is touched: if the process dies on it, the next run knows.
+  const std::string attempt = frame_attempt_subject(key, info.stamp);
+  if (const int died = map_.attempts(attempt); died >= kMaxAttempts)
+    return skip(info.path, info.stamp,
+                fmt::format("{}: refused: the process died while reading or classifying it {} times", info.path.string(),
+                            died));
+  // A FIFO or a device would block the patrol or never end: a hung patrol is not restarted.
+  if (std::error_code ec; !std::filesystem::is_regular_file(info.path, ec))
+    return skip(info.path, info.stamp,
+                fmt::format("{}: not a regular file{}", info.path.string(), ec ? ": " + ec.message() : std::string()));
+  map_.begin_attempt(attempt);
+
   std::string robot = !info.robot.empty() ? info.robot : config_.default_robot;
   if (robot.empty()) {
     // "<robot>_<stamp>.pcd" names its robot when the prefix is one of the site's robots.
@@ -89,9 +148,17 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
     }
   } catch (const Error& e) {
     return skip(info.path, info.stamp, e.what());
+  } catch (const std::exception& e) {  // e.g. std::bad_alloc from a frame claiming too many points
+    return skip(info.path, info.stamp, fmt::format("{}: cannot be read: {}", info.path.string(), e.what()));
   }
 
-  FrameInspection seen_now = inspector_.inspect(frame, W_T_S);
+  load_references();
+  FrameInspection seen_now;
+  try {
+    seen_now = inspector_.inspect(frame, W_T_S);
+  } catch (const std::exception& e) {
+    return skip(info.path, info.stamp, fmt::format("{}: cannot be classified: {}", info.path.string(), e.what()));
+  }
   if (seen_now.status == FrameInspection::Status::no_templates)
     return skip(info.path, info.stamp, fmt::format("{}: {}", info.path.string(), seen_now.message));
   if (!seen_now.ok()) return skip(info.path, info.stamp, seen_now.message);
@@ -104,6 +171,7 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
   try {
     map_.transaction([&] {
       out.events.clear();
+      map_.end_attempt(attempt);
       MapFrame f;
       f.path = key;
       f.stamp = info.stamp;

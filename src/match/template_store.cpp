@@ -11,12 +11,44 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
+#include <fstream>
+#include <unistd.h>
 
 namespace cbostm {
 namespace {
 
-constexpr std::string_view kFormat = "cbostm-template/1";
+// Version 2 added `checksum`; version 1 files (no checksum) still load (docs/templates.md).
+constexpr std::string_view kFormat = "cbostm-template/2";
+constexpr std::string_view kFormatV1 = "cbostm-template/1";
+
+// FNV-1a (64 bit) over what decides a match: object, label, robot, grid, fingerprint, the number
+// of occupied cells and every bit of `bits` and `shifted`. Informational keys (source,
+// recorded_at, points, reference) are left out. It finds damage (a flipped bit, a truncated or
+// hand-edited file), not an attacker who can write the store, who could recompute it.
+std::string template_checksum(const Template& t) {
+  std::uint64_t h = 14695981039346656037ULL;
+  const auto feed = [&h](std::string_view text) {
+    for (const char c : text) {
+      h ^= static_cast<unsigned char>(c);
+      h *= 1099511628211ULL;
+    }
+  };
+  feed(fmt::format("{}\n{}\n{}\n{}x{}x{}\n{}\n{}\n", t.object_id, t.label, t.robot, t.grid.nx, t.grid.ny, t.grid.nz,
+                   t.fingerprint, t.bits.count()));
+  const auto feed_bits = [&](const Signature& bits) {
+    std::string digits(bits.size(), '0');
+    for (std::size_t i = 0; i < bits.size(); ++i)
+      if (bits.test(i)) digits[i] = '1';
+    feed(digits);
+    feed("\n");
+  };
+  feed_bits(t.bits);
+  for (const Signature& s : t.shifted) feed_bits(s);
+  return fmt::format("fnv1a64:{:016x}", h);
+}
 
 std::string format_bits(const Signature& bits, const GridShape& g, std::string_view indent = "  ") {
   std::string out;
@@ -73,9 +105,11 @@ Template read_template_file(const std::filesystem::path& path) {
   const yaml::Reader r(path);
   if (!root.IsDefined() || root.IsNull()) throw Error(fmt::format("{}: the template file is empty", path.string()));
   r.expect_map(root, "template", {"format", "object", "label", "robot", "grid", "fingerprint", "source", "recorded_at",
-                                  "points", "occupied", "bits", "shifted", "reference"});
-  if (const std::string f = r.string(root, "format"); f != kFormat)
-    r.fail(root["format"], "format", fmt::format("'{}' is not {} (re-record the template)", f, kFormat));
+                                  "points", "occupied", "checksum", "bits", "shifted", "reference"});
+  const std::string format = r.string(root, "format");
+  if (format != kFormat && format != kFormatV1)
+    r.fail(root["format"], "format",
+           fmt::format("'{}' is not {} or {} (re-record the template)", yaml::excerpt(format), kFormat, kFormatV1));
   Template t;
   t.file = path;
   t.object_id = r.string(root, "object");
@@ -88,6 +122,8 @@ Template read_template_file(const std::filesystem::path& path) {
     n[i] = r.as_integer(grid[i], "grid");
     if (n[i] < 1 || n[i] > 1024) r.fail(grid[i], "grid", "each count must be in 1..1024");
   }
+  if (n[0] * n[1] * n[2] > kMaxGridCells)
+    r.fail(grid, "grid", fmt::format("{} cells; at most {} (kMaxGridCells)", n[0] * n[1] * n[2], kMaxGridCells));
   t.grid = {static_cast<int>(n[0]), static_cast<int>(n[1]), static_cast<int>(n[2])};
   t.fingerprint = r.string(root, "fingerprint");
   if (root["source"].IsDefined()) t.source = r.string(root, "source");
@@ -116,9 +152,19 @@ Template read_template_file(const std::filesystem::path& path) {
     const std::filesystem::path ref = r.string(root, "reference");
     t.reference = ref.is_absolute() ? ref : path.parent_path() / ref;
   }
-  if (root["occupied"].IsDefined() && static_cast<std::size_t>(r.integer(root, "occupied")) != t.bits.count())
+  // Every recorder ever wrote `occupied`; a file without it was edited.
+  if (static_cast<std::size_t>(r.integer(root, "occupied")) != t.bits.count())
     r.fail(root["occupied"], "occupied", fmt::format("says {} but bits hold {} occupied cells (file damaged?)",
                                                      r.integer(root, "occupied"), t.bits.count()));
+  if (format == kFormat) {
+    const std::string written = r.string(root, "checksum");
+    if (const std::string actual = template_checksum(t); written != actual)
+      r.fail(root["checksum"], "checksum",
+             fmt::format("'{}' but the contents give '{}': the file was damaged or edited; re-record it",
+                         yaml::excerpt(written), actual));
+  } else if (root["checksum"].IsDefined()) {
+    r.fail(root["checksum"], "checksum", fmt::format("{} files have none; the format line was edited", kFormatV1));
+  }
   return t;
 }
 
@@ -137,6 +183,7 @@ void write_template_file(const std::filesystem::path& path, const Template& t) {
   std::replace(source.begin(), source.end(), '"', '\'');
   text += fmt::format("source: \"{}\"\nrecorded_at: \"{}\"\n", source, t.recorded_at);
   text += fmt::format("points: {}\noccupied: {}\n", t.points, t.bits.count());
+  text += fmt::format("checksum: \"{}\"\n", template_checksum(t));
   if (!t.reference.empty()) {
     const auto rel = t.reference.parent_path() == path.parent_path() ? t.reference.filename() : t.reference;
     text += fmt::format("reference: \"{}\"\n", rel.string());
@@ -182,6 +229,10 @@ bool TemplateStore::refresh(const Site& site) {
   if (std::filesystem::is_directory(dir_, ec)) {
     for (auto it = std::filesystem::recursive_directory_iterator(dir_, ec);
          !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+      if (it->is_directory(ec) && it->path().filename().string().starts_with(".")) {
+        it.disable_recursion_pending();  // a batch being staged (TemplateBatch), or not ours
+        continue;
+      }
       if (!it->is_regular_file(ec) || !is_template_file(it->path())) continue;
       now[it->path()] = {it->file_size(ec), mtime_of(*it)};
     }
@@ -241,6 +292,130 @@ std::filesystem::path TemplateStore::path_for(const Template& t) const {
   std::replace_if(stem.begin(), stem.end(), [](char c) { return !(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'); }, '_');
   if (stem.size() > 40) stem.resize(40);
   return dir_ / t.object_id / fmt::format("{}__{}__{:x}.yaml", t.label, stem.empty() ? "frame" : stem, ns);
+}
+
+namespace {
+
+constexpr std::string_view kBatchPrefix = ".batch-";
+constexpr const char* kManifest = "MANIFEST";
+
+// On this host; EPERM means it runs under another user.
+bool process_alive(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM; }
+
+// The number after `prefix` up to the end or a '-', or 0 when there is none.
+long pid_after(const std::string& name, std::string_view prefix) {
+  const auto at = name.rfind(prefix);
+  if (at == std::string::npos) return 0;
+  long pid = 0;
+  std::size_t i = at + prefix.size(), digits = 0;
+  for (; i < name.size() && std::isdigit(static_cast<unsigned char>(name[i])) && digits < 9; ++i, ++digits)
+    pid = pid * 10 + (name[i] - '0');
+  const bool ends = i == name.size() || name[i] == '-';
+  return digits > 0 && ends ? pid : 0;
+}
+
+// Moves the listed files (relative paths) from `staging` into `dir` (those already moved are
+// skipped, so that a commit cut short can be finished), then removes `staging`.
+void move_into_place(const std::filesystem::path& staging, const std::filesystem::path& dir,
+                     const std::vector<std::filesystem::path>& files) {
+  std::error_code ec;
+  for (const auto& rel : files) {
+    const auto from = staging / rel, to = dir / rel;
+    if (!std::filesystem::exists(from, ec)) continue;
+    std::filesystem::create_directories(to.parent_path(), ec);
+    std::filesystem::rename(from, to, ec);
+    if (ec) throw Error(fmt::format("{}: cannot move it into place from {}: {}", to.string(), staging.string(), ec.message()));
+  }
+  std::filesystem::remove_all(staging, ec);
+}
+
+std::vector<std::filesystem::path> manifest_of(const std::filesystem::path& staging) {
+  std::vector<std::filesystem::path> out;
+  std::ifstream in(staging / kManifest);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.emplace_back(line);
+  return out;
+}
+
+}  // namespace
+
+TemplateBatch::TemplateBatch(const std::filesystem::path& store_dir) : dir_(store_dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec) throw Error(fmt::format("{}: cannot create the template store: {}", dir_.string(), ec.message()));
+  // What dead recorders left: their batches, finished or rolled back... (listed first: the
+  // directory changes as they are repaired)
+  std::vector<std::pair<std::filesystem::path, long>> dead_batches;
+  for (const auto& e : std::filesystem::directory_iterator(dir_, ec)) {
+    const std::string name = e.path().filename().string();
+    const long pid = name.starts_with(kBatchPrefix) ? pid_after(name, kBatchPrefix) : 0;
+    if (pid != 0 && e.is_directory(ec) && !process_alive(pid)) dead_batches.emplace_back(e.path(), pid);
+  }
+  for (const auto& [batch, pid] : dead_batches) {
+    if (std::filesystem::exists(batch / kManifest, ec)) {
+      const auto files = manifest_of(batch);
+      move_into_place(batch, dir_, files);
+      recovered_.push_back(fmt::format("{}: finished a batch of {} files that process {} was committing when it died",
+                                       dir_.string(), files.size(), pid));
+    } else {
+      std::size_t n = 0;
+      for (auto it = std::filesystem::recursive_directory_iterator(batch, ec);
+           !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec))
+        n += it->is_regular_file(ec) ? 1 : 0;
+      std::filesystem::remove_all(batch, ec);
+      recovered_.push_back(fmt::format("{}: removed an unfinished batch of {} files left by process {} (it died "
+                                       "before committing: none of that run's templates were stored)",
+                                       dir_.string(), n, pid));
+    }
+  }
+  // ...and the temporary files of dead writers.
+  std::vector<std::filesystem::path> stale_files;
+  for (auto it = std::filesystem::recursive_directory_iterator(dir_, ec);
+       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+    if (it->is_directory(ec) && it->path().filename().string().starts_with(".")) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    const long pid = pid_after(it->path().filename().string(), ".tmp.");
+    if (pid > 0 && it->is_regular_file(ec) && !process_alive(pid)) stale_files.push_back(it->path());
+  }
+  std::size_t stale = 0;
+  for (const auto& f : stale_files) stale += std::filesystem::remove(f, ec) ? 1 : 0;
+  if (stale > 0)
+    recovered_.push_back(fmt::format("{}: removed {} temporary files of processes no longer running", dir_.string(), stale));
+
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch()).count();
+  staging_ = dir_ / fmt::format("{}{}-{:x}", kBatchPrefix, ::getpid(), ns);
+  std::filesystem::create_directories(staging_, ec);
+  if (ec) throw Error(fmt::format("{}: cannot create a staging directory: {}", staging_.string(), ec.message()));
+}
+
+TemplateBatch::~TemplateBatch() {
+  if (committed_) return;
+  std::error_code ec;
+  std::filesystem::remove_all(staging_, ec);
+}
+
+std::filesystem::path TemplateBatch::stage(const std::filesystem::path& final_path) {
+  const std::filesystem::path rel = final_path.lexically_relative(dir_);
+  if (rel.empty() || rel.is_absolute() || *rel.begin() == "..")
+    throw Error(fmt::format("{}: not inside the template store {}", final_path.string(), dir_.string()));
+  staged_.push_back(rel);
+  const auto staged = staging_ / rel;
+  std::error_code ec;
+  std::filesystem::create_directories(staged.parent_path(), ec);
+  return staged;
+}
+
+void TemplateBatch::commit() {
+  // Reference clouds before the templates that name them, for a reader looking meanwhile.
+  std::stable_partition(staged_.begin(), staged_.end(), [](const auto& p) { return p.extension() != ".yaml"; });
+  std::string manifest;
+  for (const auto& rel : staged_) manifest += rel.string() + "\n";
+  write_file_atomically(staging_ / kManifest, manifest);  // from here on the batch is stored
+  committed_ = true;
+  move_into_place(staging_, dir_, staged_);
 }
 
 }  // namespace cbostm

@@ -3,16 +3,20 @@
 // templates keeps a reference cloud, its pose: cbostm::Inspector), feed the anomaly detector, and
 // commit the frame, its observations, the alerts and the detector's tracks to the semantic map in
 // one transaction. A frame the map already holds is skipped, so a patrol restarted on the same
-// inputs after a crash counts nothing twice. Memory does not grow with the run: the only state kept
-// is one track per object (and one pose estimator per reference file). Used by `cboscan patrol`
-// (docs/patrol.md).
-#include <cbostm/map/anomaly.hpp>
+// inputs after a crash counts nothing twice. Crash-only: before a frame is read, an attempt is
+// committed to the map and it is forgotten when the frame's result is; a frame whose attempts
+// reach kMaxAttempts (the process died on it that often: a reader crash, the OOM killer) is
+// recorded as refused and the run goes on, and the same for a template's reference cloud. Memory
+// does not grow with the run: the only state kept is one track per object (and one pose estimator
+// per reference file). Used by `cboscan patrol` (docs/patrol.md).
 #include <cbostm/inspector.hpp>
+#include <cbostm/map/anomaly.hpp>
 #include <cbostm/map/patrol_input.hpp>
 #include <cbostm/map/semantic_map.hpp>
 #include <cbostm/match/site.hpp>
 #include <cbostm/match/template_store.hpp>
 
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +42,10 @@ struct PatrolOutcome {
 
 class PatrolRunner {
  public:
+  // Deaths of the process on one frame (or reference cloud) before it is refused. 2, not 1: a
+  // patrol killed once by an operator or a power cut in the middle of a good frame retries it.
+  static constexpr int kMaxAttempts = 2;
+
   // All four must outlive the runner. Restores the detector's tracks from the map.
   PatrolRunner(const Site& site, TemplateStore& store, SemanticMap& map, PatrolConfig config = {});
 
@@ -45,8 +53,9 @@ class PatrolRunner {
   // Returns true if it reloaded.
   bool refresh_templates();
 
-  // Never throws for bad input in the frame (unreadable, nothing in view, unknown robot): the frame is
-  // recorded as skipped with the reason. Throws cbostm::Error when the map cannot be written.
+  // Never throws for bad input in the frame (unreadable, nothing in view, unknown robot, a reader or
+  // classifier failure of any kind): the frame is recorded as skipped with the reason. Throws
+  // cbostm::Error when the map cannot be written.
   PatrolOutcome process(const PatrolFrameInfo& frame);
   // Records a frame refused before it could be read (e.g. a malformed sidecar).
   PatrolOutcome skip(const std::filesystem::path& frame, double stamp, const std::string& reason);
@@ -57,12 +66,17 @@ class PatrolRunner {
 
  private:
   void restore_tracks();  // the detector as the map has it (at start, and after a failed commit)
+  // Reads the reference clouds of the templates (each once per process and file version) ahead
+  // of the frames, the attempt counted in the map; one the process died on kMaxAttempts times, or
+  // that cannot be read, is refused for the inspector's poses.
+  void load_references();
   const Site& site_;
   TemplateStore& store_;
   SemanticMap& map_;
   PatrolConfig config_;
   AnomalyDetector detector_;
   Inspector inspector_;
+  std::set<std::string> references_seen_;  // attempt subjects (reference version + object) loaded or refused
 };
 
 // The key the map knows a frame by: its absolute, lexically normal path.
