@@ -4,11 +4,8 @@
 // (interleaved or planar).
 #include <cbostm/frame.hpp>
 
-#include <pcl/PCLPointCloud2.h>
-
 #include <array>
 #include <cstdint>
-#include <string>
 #include <vector>
 
 namespace cbostm::io {
@@ -24,10 +21,5 @@ struct CoordColumn {
 // Writes n points (or normals); one with any non-finite component (or a double too large for
 // float) becomes NaN in all three, so organised frames keep their shape.
 void fill_xyz(const std::array<CoordColumn, 3>& xyz, std::size_t n, std::vector<Eigen::Vector3f>& out);
-
-// Fills frame.points/width/height from a PCL blob, and frame.normals when it has all of
-// normal_x/y/z. Throws cbostm::Error naming `name` when the blob has no float x/y/z, has
-// non-float normals, or is smaller than its shape says.
-void xyz_from_cloud(const pcl::PCLPointCloud2& cloud, Frame& frame, const std::string& name);
 
 }  // namespace cbostm::io

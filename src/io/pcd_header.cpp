@@ -2,6 +2,9 @@
 
 #include <cbostm/error.hpp>
 
+#include "io/checked_size.hpp"
+#include "io/message_text.hpp"
+#include "io/read_limits.hpp"
 #include "io/text_fields.hpp"
 
 #include <fmt/core.h>
@@ -53,17 +56,22 @@ bool size_fits_type(char type, unsigned size) {
 // Collects what the header says, remembering the line of each key for later messages.
 class HeaderParser {
  public:
-  explicit HeaderParser(const std::string& name) : name_(name) {}
+  HeaderParser(const std::string& name, const ReadLimits& limits) : name_(name), limits_(limits) {}
 
   [[noreturn]] void fail(int line, std::string_view key, const std::string& what) const {
-    throw Error(fmt::format("{}: header line {}: {}: {}", name_, line, key, what));
+    throw Error(fmt::format("{}: header line {}: {}: {}", name_, line, escaped(key, 32), what));
   }
 
-  PcdHeader parse(std::string_view text) {
+  PcdHeader parse(std::string_view text, std::uint64_t file_size) {
     std::size_t pos = 0;
     int line_no = 0;
     while (pos < text.size()) {
+      if (static_cast<std::uint64_t>(line_no) >= limits_.max_header_lines) {
+        fail(line_no + 1, "header", "no DATA line yet: " + beyond_limit(Limit::header_lines, limits_.max_header_lines));
+      }
       const std::size_t nl = text.find('\n', pos);
+      // A line cut where the header limit cut the text is not judged: the limit is the error.
+      if (nl == std::string_view::npos && text.size() < file_size) break;
       const std::size_t end = nl == std::string_view::npos ? text.size() : nl;
       const std::string_view line = text.substr(pos, end - pos);
       pos = nl == std::string_view::npos ? text.size() : nl + 1;
@@ -81,6 +89,11 @@ class HeaderParser {
         return h_;
       }
     }
+    if (text.size() < file_size) {
+      fail(line_no, "DATA",
+           "no DATA line in the first " + std::to_string(text.size()) +
+               " bytes: the header is " + beyond_limit(Limit::header_bytes, limits_.max_header_bytes));
+    }
     fail(line_no, "DATA", "the header has no DATA line");
   }
 
@@ -92,7 +105,7 @@ class HeaderParser {
     bool known = false;
     for (const auto k : kKeys) known = known || key == k;
     if (!known) {
-      fail(line_no, key.size() <= 32 ? key : key.substr(0, 32),
+      fail(line_no, key,
            "unknown header key (expected VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, HEIGHT, VIEWPOINT, POINTS "
            "or DATA)");
     }
@@ -105,17 +118,20 @@ class HeaderParser {
       if (n != 1) fail(line_no, key, "needs one value");
       const std::string_view v = tok[1];
       if (v != "0.7" && v != ".7" && v != "0.6" && v != ".6" && v != "0.5" && v != ".5") {
-        fail(line_no, key, fmt::format("unsupported version '{}' (expected 0.5, 0.6 or 0.7)", v));
+        fail(line_no, key, fmt::format("unsupported version {} (expected 0.5, 0.6 or 0.7)", quote_value(v)));
       }
     } else if (canonical == "FIELDS") {
       if (n == 0) fail(line_no, key, "no field names");
+      if (n > limits_.max_fields) {
+        fail(line_no, key, fmt::format("{} fields is {}", n, beyond_limit(Limit::fields, limits_.max_fields)));
+      }
       fields_line_ = line_no;
       for (std::size_t i = 1; i < tok.size(); ++i) {
         PcdField f;
         f.name = std::string(tok[i]);
         if (f.name != "_") {
           for (const auto& g : h_.fields) {
-            if (g.name == f.name) fail(line_no, key, fmt::format("field '{}' appears twice", f.name));
+            if (g.name == f.name) fail(line_no, key, fmt::format("field {} appears twice", quote_value(f.name)));
           }
         }
         h_.fields.push_back(std::move(f));
@@ -125,7 +141,7 @@ class HeaderParser {
     } else if (canonical == "WIDTH" || canonical == "HEIGHT" || canonical == "POINTS") {
       if (n != 1) fail(line_no, key, fmt::format("needs one value, has {}", n));
       const auto v = to_uint(tok[1]);
-      if (!v) fail(line_no, key, fmt::format("'{}' is not a non-negative integer", tok[1]));
+      if (!v) fail(line_no, key, fmt::format("{} is not a non-negative integer", quote_value(tok[1])));
       if (canonical != "POINTS" && *v > std::numeric_limits<std::uint32_t>::max()) {
         fail(line_no, key, fmt::format("{} is too large", *v));
       }
@@ -143,7 +159,8 @@ class HeaderParser {
       } else if (tok[1] == "binary_compressed") {
         h_.data = PcdData::binary_compressed;
       } else {
-        fail(line_no, key, fmt::format("unknown encoding '{}' (expected ascii, binary or binary_compressed)", tok[1]));
+        fail(line_no, key,
+             fmt::format("unknown encoding {} (expected ascii, binary or binary_compressed)", quote_value(tok[1])));
       }
       return true;
     }
@@ -165,25 +182,26 @@ class HeaderParser {
       if (key == "SIZE") {
         const auto v = to_uint(t);
         if (!v || (*v != 1 && *v != 2 && *v != 4 && *v != 8)) {
-          fail(line_no, key, fmt::format("field '{}' has size '{}' (expected 1, 2, 4 or 8)", f.name, t));
+          fail(line_no, key, fmt::format("field {} has size {} (expected 1, 2, 4 or 8)", quote_value(f.name), quote_value(t)));
         }
         f.size = static_cast<unsigned>(*v);
       } else if (key == "TYPE") {
         const char c = t.size() == 1 ? static_cast<char>(std::toupper(static_cast<unsigned char>(t[0]))) : '?';
         if (c != 'I' && c != 'U' && c != 'F') {
-          fail(line_no, key, fmt::format("field '{}' has type '{}' (expected I, U or F)", f.name, t));
+          fail(line_no, key, fmt::format("field {} has type {} (expected I, U or F)", quote_value(f.name), quote_value(t)));
         }
         // Padding ("_") is skipped by every reader, so only real fields must make sense.
         if (f.name != "_" && !size_fits_type(c, f.size)) {
           fail(line_no, key,
-               fmt::format("field '{}' is {} with SIZE {} (F needs 4 or 8; I and U need 1, 2, 4 or 8)", f.name,
-                           c, f.size));
+               fmt::format("field {} is {} with SIZE {} (F needs 4 or 8; I and U need 1, 2, 4 or 8)",
+                           quote_value(f.name), c, f.size));
         }
         f.type = c;
       } else {
         const auto v = to_uint(t);
         if (!v || *v == 0 || *v > 1'000'000) {
-          fail(line_no, key, fmt::format("field '{}' has count '{}' (expected a positive integer)", f.name, t));
+          fail(line_no, key,
+               fmt::format("field {} has count {} (expected an integer from 1 to 1000000)", quote_value(f.name), quote_value(t)));
         }
         f.count = static_cast<unsigned>(*v);
       }
@@ -201,7 +219,9 @@ class HeaderParser {
     std::array<double, 7> v{};
     for (std::size_t i = 0; i < 7; ++i) {
       const auto d = to_double(tok[i + 1]);
-      if (!d || !std::isfinite(*d)) fail(line_no, "VIEWPOINT", fmt::format("'{}' is not a finite number", tok[i + 1]));
+      if (!d || !std::isfinite(*d)) {
+        fail(line_no, "VIEWPOINT", fmt::format("{} is not a finite number", quote_value(tok[i + 1])));
+      }
       v[i] = *d;
     }
     Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
@@ -234,18 +254,30 @@ class HeaderParser {
       h_.height = height_;
     }
 
-    std::size_t offset = 0;
+    // Every size below comes from numbers in the file: computed with overflow checks, and
+    // held to the limits before any reader allocates for them.
+    std::uint64_t offset = 0;
     for (auto& f : h_.fields) {
-      f.offset = offset;
-      offset += std::size_t{f.size} * f.count;
+      f.offset = static_cast<std::size_t>(offset);
+      const auto next = checked_add(offset, std::uint64_t{f.size} * f.count);
+      if (!next || *next > std::numeric_limits<std::size_t>::max()) {
+        fail(count_line_ ? count_line_ : size_line_, count_line_ ? "COUNT" : "SIZE", "the point size overflows");
+      }
+      offset = *next;
     }
-    h_.point_step = offset;
-    // PCL keeps the uncompressed size in 32 bits.
-    constexpr std::uint64_t kMax = std::numeric_limits<std::uint32_t>::max();
-    if (h_.points > kMax || h_.points * h_.point_step > kMax) {
+    h_.point_step = static_cast<std::size_t>(offset);
+    if (h_.points > limits_.max_points) {
       fail(points_line_, "POINTS",
-           fmt::format("{} points of {} bytes are more than PCL can read (4 GiB)", h_.points, h_.point_step));
+           fmt::format("{} points is {}", h_.points, beyond_limit(Limit::points, limits_.max_points)));
     }
+    const auto data_bytes = checked_mul(h_.points, h_.point_step);
+    if (h_.data != PcdData::ascii && (!data_bytes || *data_bytes > limits_.max_data_bytes)) {
+      fail(points_line_, "POINTS",
+           fmt::format("{} points of {} bytes ({} bytes) is {}", h_.points, h_.point_step,
+                       data_bytes ? std::to_string(*data_bytes) : std::string("more than 2^64"),
+                       beyond_limit(Limit::data_bytes, limits_.max_data_bytes)));
+    }
+    h_.data_bytes = data_bytes.value_or(0);
 
     std::vector<std::string> missing;
     std::array<std::size_t*, 3> idx = {&h_.x, &h_.y, &h_.z};
@@ -258,11 +290,11 @@ class HeaderParser {
       if (!found) missing.emplace_back(names[a]);
     }
     if (!missing.empty()) {
-      std::vector<std::string> have;
-      for (const auto& f : h_.fields) have.push_back(f.name);
+      std::string have;
+      for (const auto& f : h_.fields) have += (have.empty() ? "" : " ") + f.name;
       fail(fields_line_, "FIELDS",
            fmt::format("no x/y/z fields (missing: {}; the fields are: {})", fmt::join(missing, " "),
-                       fmt::join(have, " ")));
+                       escaped(have, kQuotedMax)));
     }
     for (const std::size_t i : {h_.x, h_.y, h_.z}) {
       const PcdField& f = h_.fields[i];
@@ -281,9 +313,9 @@ class HeaderParser {
       for (const auto& f : h_.fields) {
         if (!size_fits_type(f.type, f.size)) {
           fail(type_line_, "TYPE",
-               fmt::format("padding field '{}' is {} with SIZE {}, which PCL cannot unpack from binary_compressed "
+               fmt::format("padding field {} is {} with SIZE {}, which PCL cannot unpack from binary_compressed "
                            "data",
-                           f.name, f.type, f.size));
+                           quote_value(f.name), f.type, f.size));
         }
       }
     }
@@ -316,6 +348,7 @@ class HeaderParser {
   }
 
   const std::string& name_;
+  const ReadLimits& limits_;
   PcdHeader h_;
   std::vector<std::pair<std::string, int>> seen_;
   int fields_line_ = 0, size_line_ = 0, type_line_ = 0, count_line_ = 0;
@@ -331,8 +364,9 @@ std::size_t PcdHeader::values_per_point() const {
   return n;
 }
 
-PcdHeader parse_pcd_header(std::string_view text, const std::string& name) {
-  return HeaderParser(name).parse(text);
+PcdHeader parse_pcd_header(std::string_view text, std::uint64_t file_size, const std::string& name,
+                           const ReadLimits& limits) {
+  return HeaderParser(name, limits).parse(text, file_size);
 }
 
 }  // namespace cbostm::io

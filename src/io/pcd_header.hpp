@@ -1,6 +1,8 @@
 #pragma once
 // The header of a PCD file, parsed and checked by us before PCL sees the file, so that a bad
 // header is refused with the line and key that are wrong (PCL only prints a console warning).
+#include <cbostm/io.hpp>
+
 #include <Eigen/Geometry>
 
 #include <cstddef>
@@ -30,6 +32,7 @@ struct PcdHeader {
   Eigen::Isometry3d viewpoint = Eigen::Isometry3d::Identity();
   PcdData data = PcdData::ascii;
   std::size_t point_step = 0;    // sum of size * count over the fields
+  std::uint64_t data_bytes = 0;  // POINTS x point_step, binary data (checked against the limits)
   std::size_t data_offset = 0;   // first byte after the DATA line
   int data_line = 0;             // 1-based line number of the DATA line
   std::size_t x = 0, y = 0, z = 0;  // indices into fields
@@ -40,8 +43,10 @@ struct PcdHeader {
   [[nodiscard]] std::size_t values_per_point() const;
 };
 
-// Parses the header at the start of `text` (the first bytes of the file). `name` is used in
-// messages: "<name>: header line N: KEY: what is wrong". Throws cbostm::Error.
-[[nodiscard]] PcdHeader parse_pcd_header(std::string_view text, const std::string& name);
+// Parses the header at the start of `text` (the first bytes of a file of `file_size` bytes).
+// `name` is used in messages: "<name>: header line N: KEY: what is wrong". Throws cbostm::Error,
+// also for a header or a cloud beyond `limits`.
+[[nodiscard]] PcdHeader parse_pcd_header(std::string_view text, std::uint64_t file_size, const std::string& name,
+                                         const ReadLimits& limits);
 
 }  // namespace cbostm::io

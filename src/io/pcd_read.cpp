@@ -1,134 +1,55 @@
-// read_pcd: our header check, then binary and binary_compressed data decoded here (PCL's
-// own reader spends ~35 ms un-transposing a 640x480 compressed frame; LZF itself takes ~4 ms),
-// ascii data handed to PCL's PCDReader once every line has been checked.
+// read_pcd: our header check, then the data decoded here in all three encodings (PCL's own
+// reader spends ~35 ms un-transposing a 640x480 compressed frame where LZF itself takes ~4 ms, and
+// its ascii reader crashes on hostile files). Every size is checked before it is allocated.
 #include <cbostm/error.hpp>
 
+#include "io/checked_size.hpp"
 #include "io/cloud_xyz.hpp"
+#include "io/pcd_ascii.hpp"
 #include "io/pcd_header.hpp"
-#include "io/pcl_quiet.hpp"
-#include "io/pcl_read.hpp"
+#include "io/read_limits.hpp"
 #include "io/readers.hpp"
 #include "io/scratch_buffer.hpp"
 
 #include <fmt/core.h>
 #include <pcl/io/lzf.h>
-#include <pcl/io/pcd_io.h>
 
 #include <algorithm>
-#include <array>
-#include <cerrno>
-#include <charconv>
 #include <cstring>
-#include <fstream>
+#include <limits>
 #include <string>
 #include <string_view>
-#include <vector>
 
 namespace cbostm::io {
 namespace {
 
-// Bytes read to find the header; a header longer than this (only comments could make it so) is
-// read again with the larger limit.
+// Bytes read first to find the header; a longer header (only comments make one so) is read
+// again up to the header limit.
 constexpr std::size_t kHeaderProbe = 64 * 1024;
-constexpr std::size_t kHeaderMax = 4 * 1024 * 1024;
 
-std::string read_bytes(const std::filesystem::path& path, std::size_t offset, std::size_t n, const std::string& name) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("{}: cannot open: {}", name, std::strerror(errno)));
-  in.seekg(static_cast<std::streamoff>(offset));
-  std::string buf(n, '\0');
-  in.read(buf.data(), static_cast<std::streamsize>(n));
-  buf.resize(static_cast<std::size_t>(in.gcount()));
-  return buf;
-}
+// LZF's densest encoding is a 3-byte back-reference that copies 264 bytes: no valid block
+// decompresses to more than 88 times its size.
+constexpr std::uint64_t kLzfMaxExpansion = 88;
 
-bool is_number(std::string_view s) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  float v = 0.0f;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  // Out of range still is a number (PCL reads it as inf or 0, which we then treat as such).
-  return (ec == std::errc() || ec == std::errc::result_out_of_range) && p == s.data() + s.size();
-}
-
-// PCL's ascii reader reports a missing line only on its console and reads a short line as zeros
-// after a warning, so every point line is counted and checked here first.
-void check_ascii(const std::string& text, const PcdHeader& h, const std::string& name) {
-  const std::size_t per_point = h.values_per_point();
-  // The fields whose values must be numbers: x, y, z and, when read, the normal's three.
-  std::vector<std::size_t> checked = {h.x, h.y, h.z};
-  if (h.has_normals) checked.insert(checked.end(), {h.nx, h.ny, h.nz});
-  std::vector<std::size_t> col(checked.size());
-  {
-    std::size_t c = 0;
-    for (std::size_t i = 0; i < h.fields.size(); ++i) {
-      for (std::size_t k = 0; k < checked.size(); ++k)
-        if (i == checked[k]) col[k] = c;
-      c += h.fields[i].count;
-    }
-  }
-  std::uint64_t seen = 0;
-  int line_no = h.data_line;
-  std::size_t pos = h.data_offset;
-  std::vector<std::string_view> tok;
-  tok.reserve(per_point + 1);
-  while (seen < h.points && pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    const std::size_t end = nl == std::string::npos ? text.size() : nl;
-    const std::string_view line(text.data() + pos, end - pos);
-    pos = nl == std::string::npos ? text.size() : nl + 1;
-    ++line_no;
-    tok.clear();
-    std::size_t i = 0;
-    while (i < line.size()) {
-      while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-      const std::size_t start = i;
-      while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
-      if (i > start) tok.push_back(line.substr(start, i - start));
-    }
-    if (tok.empty()) continue;
-    if (tok.size() != per_point) {
-      throw Error(fmt::format("{}: data: line {}: {} values, expected {} (sum of COUNT)", name, line_no, tok.size(),
-                              per_point));
-    }
-    for (std::size_t k = 0; k < col.size(); ++k) {
-      if (!is_number(tok[col[k]])) {
-        throw Error(fmt::format("{}: data: line {}: {} value '{}' is not a number", name, line_no,
-                                h.fields[checked[k]].name, tok[col[k]].substr(0, 32)));
-      }
-    }
-    ++seen;
-  }
-  if (seen < h.points) {
-    throw Error(fmt::format("{}: data: POINTS says {} but the ascii data has only {} point lines (file truncated?)",
-                            name, h.points, seen));
-  }
-}
-
-// Reads n bytes at offset into `out`.
-void read_block(const std::filesystem::path& path, std::uint64_t offset, std::size_t n, std::uint8_t* out,
-                const std::string& name) {
-  std::ifstream in(path, std::ios::binary);
-  in.seekg(static_cast<std::streamoff>(offset));
-  in.read(reinterpret_cast<char*>(out), static_cast<std::streamsize>(n));
-  if (!in || static_cast<std::size_t>(in.gcount()) != n) {
-    throw Error(fmt::format("{}: data: cannot read {} bytes at offset {}", name, n, offset));
-  }
+std::uint64_t data_section_size(const InputBytes& in, const PcdHeader& h) {
+  return in.size() > h.data_offset ? in.size() - h.data_offset : 0;
 }
 
 // Binary data: points one after another, each point_step bytes, fields at their offsets.
-void decode_binary(const PcdHeader& h, std::uintmax_t file_size, const std::filesystem::path& path,
-                   const std::string& name, Frame& frame) {
-  const std::uint64_t have = file_size > h.data_offset ? file_size - h.data_offset : 0;
-  const std::uint64_t need = h.points * h.point_step;
+void decode_binary(const PcdHeader& h, InputBytes& in, Frame& frame) {
+  const std::string& name = in.name();
+  const std::uint64_t have = data_section_size(in, h);
+  const std::uint64_t need = h.data_bytes;
   if (have < need) {
     throw Error(fmt::format("{}: data: binary section has {} bytes but POINTS {} x {} bytes per point = {} are "
                             "needed (file truncated?)",
                             name, have, h.points, h.point_step, need));
   }
-  ScratchBuffer buf(0, need);
-  read_block(path, h.data_offset, need, buf.data(), name);
+  const std::string_view data = in.view(h.data_offset, static_cast<std::size_t>(need));
+  if (data.size() != need) throw Error(fmt::format("{}: data: cannot read {} bytes", name, need));
+  const auto* base = reinterpret_cast<const std::uint8_t*>(data.data());
   const auto column = [&](std::size_t f) {
-    return CoordColumn{buf.data() + h.fields[f].offset, h.point_step, h.fields[f].size == 8};
+    return CoordColumn{base + h.fields[f].offset, h.point_step, h.fields[f].size == 8};
   };
   fill_xyz({column(h.x), column(h.y), column(h.z)}, h.points, frame.points);
   if (h.has_normals) fill_xyz({column(h.nx), column(h.ny), column(h.nz)}, h.points, frame.normals);
@@ -136,41 +57,41 @@ void decode_binary(const PcdHeader& h, std::uintmax_t file_size, const std::file
 
 // binary_compressed data: uint32 compressed size, uint32 uncompressed size, then LZF of the
 // fields stored one after another (all values of the first field, then the second, ...).
-void decode_compressed(const PcdHeader& h, std::uintmax_t file_size, const std::filesystem::path& path,
-                       const std::string& name, Frame& frame) {
-  const std::uint64_t have = file_size > h.data_offset ? file_size - h.data_offset : 0;
-  const std::uint64_t need = h.points * h.point_step;
+void decode_compressed(const PcdHeader& h, InputBytes& in, Frame& frame) {
+  const std::string& name = in.name();
+  const std::uint64_t have = data_section_size(in, h);
+  const std::uint64_t need = h.data_bytes;
   if (have < 8) {
     throw Error(fmt::format("{}: data: binary_compressed section has {} bytes, too few for its 8-byte size header "
                             "(file truncated?)",
                             name, have));
   }
-  std::uint8_t sizes[8];
-  read_block(path, h.data_offset, 8, sizes, name);
+  const std::string_view sizes = in.view(h.data_offset, 8);
+  if (sizes.size() != 8) throw Error(fmt::format("{}: data: cannot read the 8-byte size header", name));
   std::uint32_t compressed = 0, uncompressed = 0;
-  std::memcpy(&compressed, sizes, 4);
-  std::memcpy(&uncompressed, sizes + 4, 4);
+  std::memcpy(&compressed, sizes.data(), 4);
+  std::memcpy(&uncompressed, sizes.data() + 4, 4);
   if (uncompressed != need) {
     throw Error(fmt::format("{}: data: binary_compressed header says {} uncompressed bytes, but POINTS {} x {} bytes "
                             "per point = {}",
                             name, uncompressed, h.points, h.point_step, need));
   }
-  // LZF never grows data by more than a few percent, nor shrinks it more than 88:1 (3 bytes per
-  // 264-byte back-reference); a figure outside that is a corrupt header, and must not make us
-  // allocate gigabytes for a small file.
-  if (compressed == 0 || compressed > need + need / 16 + 64 || std::uint64_t{compressed} * 100 < need) {
+  // LZF grows incompressible data by one byte in 32 at most, and shrinks nothing more than 88:1;
+  // a figure outside that is a corrupt header (or a decompression bomb), refused before the
+  // output is allocated.
+  if (compressed == 0 || compressed > need + need / 16 + 64 || std::uint64_t{compressed} * kLzfMaxExpansion < need) {
     throw Error(fmt::format("{}: data: binary_compressed header says {} compressed bytes for {} uncompressed "
-                            "(corrupt header)",
-                            name, compressed, need));
+                            "(corrupt header: LZF expands at most {}:1)",
+                            name, compressed, need, kLzfMaxExpansion));
   }
   if (have - 8 < compressed) {
     throw Error(fmt::format("{}: data: compressed block is {} bytes but only {} follow its header (file "
                             "truncated?)",
                             name, compressed, have - 8));
   }
-  ScratchBuffer packed(0, compressed);
-  read_block(path, h.data_offset + 8, compressed, packed.data(), name);
-  ScratchBuffer planar(1, need);
+  const std::string_view packed = in.view(h.data_offset + 8, compressed);
+  if (packed.size() != compressed) throw Error(fmt::format("{}: data: cannot read {} bytes", name, compressed));
+  ScratchBuffer planar(1, static_cast<std::size_t>(need));
   const unsigned got = pcl::lzfDecompress(packed.data(), compressed, planar.data(), static_cast<unsigned>(need));
   if (got != need) {
     throw Error(fmt::format("{}: data: the LZF-compressed data is corrupt (decoded {} of {} bytes)", name, got, need));
@@ -183,30 +104,29 @@ void decode_compressed(const PcdHeader& h, std::uintmax_t file_size, const std::
   if (h.has_normals) fill_xyz({column(h.nx), column(h.ny), column(h.nz)}, h.points, frame.normals);
 }
 
-// ascii data goes through PCL's reader, after check_ascii made sure it cannot trip over it.
-void decode_ascii_with_pcl(const PcdHeader& h, const std::string& name, Frame& frame) {
-  pcl::PCLPointCloud2 cloud = read_with_pcl<pcl::PCDReader>(name, "data: PCL failed to read the ascii data",
-                                                             "data: PCL could not read the ascii data");
-  if (cloud.width != h.width || cloud.height != h.height) {
-    throw Error(fmt::format("{}: data: PCL read {} x {} points where the header says {} x {}", name, cloud.width,
-                            cloud.height, h.width, h.height));
-  }
-  // The blob has the header's fields, so it holds normals exactly when h.has_normals.
-  xyz_from_cloud(cloud, frame, name);
+// ascii data: the text after the DATA line, at most the data limit of it.
+void decode_ascii(const PcdHeader& h, InputBytes& in, const ReadLimits& limits, Frame& frame) {
+  const std::uint64_t have = data_section_size(in, h);
+  const std::uint64_t take = std::min(have, limits.max_data_bytes);
+  const std::string_view text = in.view(h.data_offset, static_cast<std::size_t>(take));
+  decode_ascii_pcd(text, take < have, h, in.name(), frame);
 }
 
 }  // namespace
 
-Frame read_pcd(const std::filesystem::path& path, std::uintmax_t file_size) {
-  const std::string name = path.string();
-  std::string text = read_bytes(path, 0, std::min<std::uintmax_t>(file_size, kHeaderProbe), name);
-  if (text.find("DATA") == std::string::npos && file_size > text.size()) {
-    text = read_bytes(path, 0, std::min<std::uintmax_t>(file_size, kHeaderMax), name);
+Frame read_pcd(InputBytes& in, const std::string& source, const ReadLimits& limits) {
+  const std::string& name = in.name();
+  const std::uint64_t header_max = std::max<std::uint64_t>(limits.max_header_bytes, 1);
+  std::string text(in.view(0, static_cast<std::size_t>(std::min<std::uint64_t>(header_max, kHeaderProbe))));
+  const std::size_t data_key = text.find("DATA");
+  const bool data_line_complete = data_key != std::string::npos && text.find('\n', data_key) != std::string::npos;
+  if (!data_line_complete && in.size() > text.size() && header_max > text.size()) {
+    text = std::string(in.view(0, static_cast<std::size_t>(std::min(in.size(), header_max))));
   }
-  const PcdHeader h = parse_pcd_header(text, name);
+  const PcdHeader h = parse_pcd_header(text, in.size(), name, limits);
 
   Frame frame;
-  frame.source = name;
+  frame.source = source;
   frame.W_T_S = h.viewpoint;
   frame.width = h.width;
   frame.height = h.height;
@@ -214,15 +134,13 @@ Frame read_pcd(const std::filesystem::path& path, std::uintmax_t file_size) {
   if (h.points == 0) return frame;
   switch (h.data) {
     case PcdData::ascii:
-      if (file_size > text.size()) text = read_bytes(path, 0, file_size, name);
-      check_ascii(text, h, name);
-      decode_ascii_with_pcl(h, name, frame);
+      decode_ascii(h, in, limits, frame);
       break;
     case PcdData::binary:
-      decode_binary(h, file_size, path, name, frame);
+      decode_binary(h, in, frame);
       break;
     case PcdData::binary_compressed:
-      decode_compressed(h, file_size, path, name, frame);
+      decode_compressed(h, in, frame);
       break;
   }
   return frame;

@@ -1,22 +1,27 @@
-// read_ply: our header scan for the checks and messages, then PCL's PLYReader into a blob.
-
+// read_ply: our header parser, then the body decoded here in all three formats (PCL's PLYReader
+// aborts on assertions for some valid and some hostile files, so it never sees the input).
+// Elements before the vertex element are skipped item by item (lists by their counts); elements
+// after it are not read.
 #include <cbostm/error.hpp>
 
+#include "io/checked_size.hpp"
 #include "io/cloud_xyz.hpp"
-#include "io/pcl_quiet.hpp"
-#include "io/pcl_read.hpp"
+#include "io/message_text.hpp"
+#include "io/ply_header.hpp"
+#include "io/read_limits.hpp"
 #include "io/readers.hpp"
 #include "io/text_fields.hpp"
+#include "io/text_number.hpp"
 
 #include <fmt/core.h>
-#include <pcl/io/ply_io.h>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
+#include <bit>
 #include <charconv>
+#include <cmath>
 #include <cstring>
-#include <fstream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,172 +30,277 @@
 namespace cbostm::io {
 namespace {
 
-constexpr std::size_t kHeaderMax = 1024 * 1024;
+// Which vertex properties are read, in the order x y z [nx ny nz]; npos where not read.
+constexpr std::size_t kUnread = static_cast<std::size_t>(-1);
 
-// What we need from a PLY header to check PCL's answer: the vertex count and layout.
-struct PlyElement {
-  std::string name;
-  std::uint64_t count = 0;
-  std::size_t stride = 0;   // bytes per item in binary, when no list property
-  bool has_list = false;
-  std::vector<std::pair<std::string, std::string>> properties;  // name, type
-};
+bool is_float_type(PlyType t) { return t == PlyType::float32 || t == PlyType::float64; }
 
-struct PlyHeader {
-  std::string format;
-  std::vector<PlyElement> elements;
-  std::size_t body_offset = 0;
-};
+// Walks the binary body: values by type in the file's byte order.
+class BinaryCursor {
+ public:
+  BinaryCursor(std::string_view data, bool big_endian) : data_(data), big_endian_(big_endian) {}
 
-std::optional<std::size_t> type_size(std::string_view t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
-  if (t == "double" || t == "float64") return 8;
-  return std::nullopt;
-}
-
-PlyHeader parse_header(std::string_view text, const std::string& name) {
-  const auto fail = [&](int line, const std::string& what) {
-    throw Error(fmt::format("{}: header line {}: {}", name, line, what));
-  };
-  PlyHeader h;
-  std::size_t pos = 0;
-  int line_no = 0;
-  while (pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    if (nl == std::string_view::npos) break;
-    const std::string_view line = text.substr(pos, nl - pos);
-    pos = nl + 1;
-    ++line_no;
-    const auto tok = split_fields(line);
-    if (line_no == 1) {
-      if (tok.size() != 1 || tok[0] != "ply") fail(1, "not a PLY file (the first line is not 'ply')");
-      continue;
-    }
-    if (tok.empty() || tok[0] == "comment" || tok[0] == "obj_info") continue;
-    if (tok[0] == "format") {
-      if (tok.size() != 3 || (tok[1] != "ascii" && tok[1] != "binary_little_endian" && tok[1] != "binary_big_endian")) {
-        fail(line_no, "format: expected ascii, binary_little_endian or binary_big_endian with a version");
-      }
-      h.format = std::string(tok[1]);
-    } else if (tok[0] == "element") {
-      std::uint64_t n = 0;
-      if (tok.size() != 3 || std::from_chars(tok[2].data(), tok[2].data() + tok[2].size(), n).ptr !=
-                                 tok[2].data() + tok[2].size()) {
-        fail(line_no, "element: expected 'element <name> <count>'");
-      }
-      if (n > 0xffffffffu) fail(line_no, fmt::format("element: count {} is too large", n));
-      h.elements.push_back({std::string(tok[1]), n, 0, false, {}});
-    } else if (tok[0] == "property") {
-      if (h.elements.empty()) fail(line_no, "property: comes before any element");
-      PlyElement& e = h.elements.back();
-      if (tok.size() == 5 && tok[1] == "list") {
-        if (!type_size(tok[2]) || !type_size(tok[3])) fail(line_no, "property: unknown list type");
-        e.has_list = true;
-        e.properties.emplace_back(std::string(tok[4]), "list");
-      } else if (tok.size() == 3) {
-        const auto s = type_size(tok[1]);
-        if (!s) fail(line_no, fmt::format("property: unknown type '{}'", tok[1].substr(0, 32)));
-        e.stride += *s;
-        e.properties.emplace_back(std::string(tok[2]), std::string(tok[1]));
-      } else {
-        fail(line_no, "property: expected 'property <type> <name>' or 'property list <type> <type> <name>'");
-      }
-    } else if (tok[0] == "end_header") {
-      if (h.format.empty()) fail(line_no, "end_header: no format line");
-      h.body_offset = pos;
-      return h;
-    } else {
-      fail(line_no, fmt::format("unknown keyword '{}'", tok[0].substr(0, 32)));
-    }
+  [[nodiscard]] std::size_t position() const { return pos_; }
+  [[nodiscard]] bool skip(std::uint64_t n) {
+    if (n > data_.size() - pos_) return false;
+    pos_ += static_cast<std::size_t>(n);
+    return true;
   }
-  throw Error(fmt::format("{}: header: no end_header line", name));
+  // An unsigned list count; nothing at the end of the data.
+  [[nodiscard]] std::optional<std::uint64_t> count(PlyType t) {
+    const std::size_t n = ply_type_size(t);
+    std::array<unsigned char, 8> b{};
+    if (!take(b.data(), n)) return std::nullopt;
+    std::uint64_t v = 0;
+    switch (t) {
+      case PlyType::int8: v = static_cast<std::uint64_t>(std::max<std::int8_t>(as<std::int8_t>(b), 0)); break;
+      case PlyType::uint8: v = as<std::uint8_t>(b); break;
+      case PlyType::int16: v = static_cast<std::uint64_t>(std::max<std::int16_t>(as<std::int16_t>(b), 0)); break;
+      case PlyType::uint16: v = as<std::uint16_t>(b); break;
+      case PlyType::int32: v = static_cast<std::uint64_t>(std::max<std::int32_t>(as<std::int32_t>(b), 0)); break;
+      case PlyType::uint32: v = as<std::uint32_t>(b); break;
+      default: return std::nullopt;
+    }
+    return v;
+  }
+  // A float or double coordinate as the float the frame stores; nothing at the end of the data.
+  [[nodiscard]] std::optional<float> coordinate(PlyType t) {
+    std::array<unsigned char, 8> b{};
+    if (!take(b.data(), ply_type_size(t))) return std::nullopt;
+    if (t == PlyType::float32) return as<float>(b);
+    const double d = as<double>(b);
+    if (!(std::fabs(d) <= std::numeric_limits<float>::max())) return std::numeric_limits<float>::infinity();
+    return static_cast<float>(d);
+  }
+
+ private:
+  bool take(unsigned char* out, std::size_t n) {
+    if (n == 0 || n > 8 || n > data_.size() - pos_) return false;
+    std::memcpy(out, data_.data() + pos_, n);
+    if (big_endian_ != (std::endian::native == std::endian::big)) {
+      for (std::size_t i = 0; i < n / 2; ++i) std::swap(out[i], out[n - 1 - i]);
+    }
+    pos_ += n;
+    return true;
+  }
+  template <typename T>
+  static T as(const std::array<unsigned char, 8>& b) {
+    T v;
+    std::memcpy(&v, b.data(), sizeof v);
+    return v;
+  }
+
+  std::string_view data_;
+  std::size_t pos_ = 0;
+  bool big_endian_ = false;
+};
+
+// Walks the ascii body line by line: one element item per line, blank lines skipped.
+class AsciiCursor {
+ public:
+  explicit AsciiCursor(std::string_view data, int line_before) : data_(data), line_(line_before) {}
+
+  [[nodiscard]] int line() const { return line_; }
+  // The values of the next non-blank line; false at the end of the data.
+  bool next(std::vector<std::string_view>& tok) {
+    while (pos_ < data_.size()) {
+      const std::size_t nl = data_.find('\n', pos_);
+      const std::size_t end = nl == std::string_view::npos ? data_.size() : nl;
+      const std::string_view line = data_.substr(pos_, end - pos_);
+      pos_ = nl == std::string_view::npos ? data_.size() : nl + 1;
+      ++line_;
+      tok = split_fields(line);
+      if (!tok.empty()) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::string_view data_;
+  std::size_t pos_ = 0;
+  int line_ = 0;
+};
+
+class PlyBodyReader {
+ public:
+  PlyBodyReader(const PlyHeader& h, std::string_view body, bool more_follows, const std::string& name)
+      : h_(h), body_(body), more_follows_(more_follows), name_(name), binary_(body, h.format == PlyFormat::binary_big_endian),
+        ascii_(body, h.end_line) {}
+
+  // Reads the vertex element (index v) into `values`, wanted.size() floats per vertex, after
+  // skipping the elements before it.
+  std::vector<float> read(std::size_t v, const std::vector<std::size_t>& slot_of_property, std::size_t slots) {
+    for (std::size_t e = 0; e < v; ++e) skip_element(h_.elements[e]);
+    const PlyElement& vertex = h_.elements[v];
+    std::vector<float> values(static_cast<std::size_t>(vertex.count) * slots);
+    for (std::uint64_t i = 0; i < vertex.count; ++i) {
+      item(vertex, i, slot_of_property, values.data() + i * slots);
+    }
+    return values;
+  }
+
+ private:
+  [[noreturn]] void ends_early(const PlyElement& e, std::uint64_t i) const {
+    if (more_follows_) {
+      throw Error(fmt::format("{}: data: element {} item {} of {} lies past the first {} bytes of data: the data is {}",
+                              name_, quote_value(e.name), i, e.count, body_.size(),
+                              beyond_limit(Limit::data_bytes, body_.size())));
+    }
+    throw Error(fmt::format("{}: data: the file ends in element {} item {} of {} (file truncated?)", name_,
+                            quote_value(e.name), i, e.count));
+  }
+
+  void skip_element(const PlyElement& e) {
+    if (e.properties.empty()) return;  // items of no properties take no bytes and no lines
+    if (h_.format != PlyFormat::ascii && e.fixed_size()) {
+      const auto bytes = checked_mul(e.count, e.item_bytes());
+      if (!bytes || !binary_.skip(*bytes)) ends_early(e, 0);
+      return;
+    }
+    static const std::vector<std::size_t> none;
+    for (std::uint64_t i = 0; i < e.count; ++i) item(e, i, none, nullptr);
+  }
+
+  // One item of element e; properties with a slot (slot_of_property[k] != kUnread) go to out.
+  void item(const PlyElement& e, std::uint64_t i, const std::vector<std::size_t>& slot_of_property, float* out) {
+    const auto slot = [&](std::size_t k) { return k < slot_of_property.size() ? slot_of_property[k] : kUnread; };
+    if (h_.format != PlyFormat::ascii) {
+      for (std::size_t k = 0; k < e.properties.size(); ++k) {
+        const PlyProperty& p = e.properties[k];
+        if (p.is_list) {
+          const auto n = binary_.count(p.count_type);
+          const auto bytes = n ? checked_mul(*n, ply_type_size(p.type)) : std::nullopt;
+          if (!bytes || !binary_.skip(*bytes)) ends_early(e, i);
+        } else if (slot(k) != kUnread) {
+          const auto f = binary_.coordinate(p.type);
+          if (!f) ends_early(e, i);
+          out[slot(k)] = *f;
+        } else if (!binary_.skip(ply_type_size(p.type))) {
+          ends_early(e, i);
+        }
+      }
+      return;
+    }
+    if (!ascii_.next(tok_)) ends_early(e, i);
+    std::size_t t = 0;
+    const auto expected = [&](const std::string& why) {
+      throw Error(fmt::format("{}: data: line {}: element {} item {}: {}", name_, ascii_.line(), quote_value(e.name), i, why));
+    };
+    for (std::size_t k = 0; k < e.properties.size(); ++k) {
+      const PlyProperty& p = e.properties[k];
+      if (t >= tok_.size()) expected(fmt::format("no value for property {}", quote_value(p.name)));
+      if (p.is_list) {
+        std::uint64_t n = 0;
+        const std::string_view c = tok_[t++];
+        const auto [end, ec] = std::from_chars(c.data(), c.data() + c.size(), n);
+        if (ec != std::errc() || end != c.data() + c.size()) {
+          expected(fmt::format("list {} has count {}, not a non-negative integer", quote_value(p.name), quote_value(c)));
+        }
+        if (n > tok_.size() - t) expected(fmt::format("list {} has {} entries, fewer than its count {}", quote_value(p.name),
+                                                      tok_.size() - t, n));
+        t += static_cast<std::size_t>(n);
+      } else if (slot(k) != kUnread) {
+        const auto f = parse_coordinate(tok_[t], p.type == PlyType::float64);
+        if (!f) expected(fmt::format("{} value {} is not a number", p.name, quote_value(tok_[t])));
+        out[slot(k)] = *f;
+        ++t;
+      } else {
+        ++t;
+      }
+    }
+    if (t != tok_.size()) expected(fmt::format("{} values, more than its properties take ({})", tok_.size(), t));
+  }
+
+  const PlyHeader& h_;
+  std::string_view body_;
+  bool more_follows_;
+  const std::string& name_;
+  BinaryCursor binary_;
+  AsciiCursor ascii_;
+  std::vector<std::string_view> tok_;
+};
+
+std::size_t property_index(const PlyElement& e, std::string_view name) {
+  for (std::size_t k = 0; k < e.properties.size(); ++k) {
+    if (e.properties[k].name == name) return k;
+  }
+  return kUnread;
 }
 
 }  // namespace
 
-Frame read_ply(const std::filesystem::path& path, std::uintmax_t file_size) {
-  const std::string name = path.string();
-  std::string text(std::min<std::uintmax_t>(file_size, kHeaderMax), '\0');
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(fmt::format("{}: cannot open: {}", name, std::strerror(errno)));
-    in.read(text.data(), static_cast<std::streamsize>(text.size()));
-    text.resize(static_cast<std::size_t>(in.gcount()));
-  }
-  const PlyHeader h = parse_header(text, name);
+Frame read_ply(InputBytes& in, const std::string& source, const ReadLimits& limits) {
+  const std::string& name = in.name();
+  const std::uint64_t header_max = std::max<std::uint64_t>(limits.max_header_bytes, 1);
+  const std::string text(in.view(0, static_cast<std::size_t>(std::min(in.size(), header_max))));
+  const PlyHeader h = parse_ply_header(text, in.size(), name, limits);
 
-  const PlyElement* vertex = nullptr;
-  std::uint64_t bytes_before = 0;
-  bool fixed_before = true;
-  for (const auto& e : h.elements) {
-    if (e.name == "vertex") {
-      vertex = &e;
-      break;
-    }
-    fixed_before = fixed_before && !e.has_list;
-    bytes_before += e.count * e.stride;
-  }
-  if (!vertex) throw Error(fmt::format("{}: no vertex element", name));
-  if (vertex->count == 0) throw Error(fmt::format("{}: no vertices (element vertex 0)", name));
+  const auto vertex_it =
+      std::find_if(h.elements.begin(), h.elements.end(), [](const PlyElement& e) { return e.name == "vertex"; });
+  if (vertex_it == h.elements.end()) throw Error(fmt::format("{}: no vertex element", name));
+  const PlyElement& vertex = *vertex_it;
+  if (vertex.count == 0) throw Error(fmt::format("{}: no vertices (element vertex 0)", name));
+
+  // Property index of x, y, z and, when all three of a spelling are there, of the normal.
+  std::vector<std::size_t> wanted;
   for (const char* axis : {"x", "y", "z"}) {
-    const auto it = std::find_if(vertex->properties.begin(), vertex->properties.end(),
-                                 [&](const auto& p) { return p.first == axis; });
-    if (it == vertex->properties.end()) throw Error(fmt::format("{}: no x/y/z fields (missing: {})", name, axis));
-    if (it->second != "float" && it->second != "float32" && it->second != "double" && it->second != "float64") {
-      throw Error(fmt::format("{}: vertex property '{}' is {}; x, y and z must be float or double", name, axis,
-                              it->second));
+    const std::size_t k = property_index(vertex, axis);
+    if (k == kUnread) throw Error(fmt::format("{}: no x/y/z fields (missing: {})", name, axis));
+    const PlyProperty& p = vertex.properties[k];
+    if (p.is_list || !is_float_type(p.type)) {
+      throw Error(fmt::format("{}: vertex property '{}' is {}{}; x, y and z must be float or double", name, axis,
+                              p.is_list ? "a list of " : "", ply_type_name(p.type)));
     }
+    wanted.push_back(k);
   }
-  // Normals, as PCL reads them: nx/ny/nz (PCL renames them normal_x/y/z) or normal_x/y/z, all
-  // three or none; then float like x/y/z.
-  const auto property = [&](std::string_view p) {
-    return std::find_if(vertex->properties.begin(), vertex->properties.end(),
-                        [&](const auto& q) { return q.first == p; });
-  };
   for (const auto& spelling : {std::array<const char*, 3>{"nx", "ny", "nz"},
                                std::array<const char*, 3>{"normal_x", "normal_y", "normal_z"}}) {
-    const auto present = [&](const char* p) { return property(p) != vertex->properties.end(); };
-    if (!std::all_of(spelling.begin(), spelling.end(), present)) continue;
-    for (const char* p : spelling) {
-      const std::string& type = property(p)->second;
-      if (type != "float" && type != "float32" && type != "double" && type != "float64") {
-        throw Error(fmt::format("{}: vertex property '{}' is {}; {}, {} and {} must be float or double", name, p, type,
-                                spelling[0], spelling[1], spelling[2]));
+    std::array<std::size_t, 3> k{};
+    for (std::size_t a = 0; a < 3; ++a) k[a] = property_index(vertex, spelling[a]);
+    if (std::find(k.begin(), k.end(), kUnread) != k.end()) continue;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const PlyProperty& p = vertex.properties[k[a]];
+      if (p.is_list || !is_float_type(p.type)) {
+        throw Error(fmt::format("{}: vertex property '{}' is {}{}; {}, {} and {} must be float or double", name,
+                                spelling[a], p.is_list ? "a list of " : "", ply_type_name(p.type), spelling[0],
+                                spelling[1], spelling[2]));
       }
     }
-  }
-  // PCL allocates the whole vertex blob up front, so a count the file cannot hold (each ascii
-  // value takes at least two characters) is refused before PCL sees it.
-  const std::uint64_t body = file_size > h.body_offset ? file_size - h.body_offset : 0;
-  const std::uint64_t least = vertex->count * (h.format == "ascii" ? 2 * vertex->properties.size() : vertex->stride);
-  if (least > body) {
-    throw Error(fmt::format("{}: data: {} vertices cannot fit in the {} bytes after the header (file truncated?)",
-                            name, vertex->count, body));
-  }
-  if (h.format != "ascii" && fixed_before && !vertex->has_list) {
-    const std::uint64_t need = h.body_offset + bytes_before + vertex->count * vertex->stride;
-    if (file_size < need) {
-      throw Error(fmt::format("{}: data: {} vertices need {} bytes but the file has {} (file truncated?)", name,
-                              vertex->count, need, file_size));
-    }
+    if (wanted.size() == 3) wanted.insert(wanted.end(), k.begin(), k.end());
   }
 
-  pcl::PCLPointCloud2 cloud = read_with_pcl<pcl::PLYReader>(name, "PCL failed to read the PLY file",
-                                                             "PCL could not parse the PLY file (corrupt or truncated?)");
-  const std::uint64_t got = std::uint64_t{cloud.width} * cloud.height;
-  if (got != vertex->count) {
-    throw Error(fmt::format("{}: data: PCL read {} vertices where the header declares {} (file truncated?)", name, got,
-                            vertex->count));
+  // The vertex count is checked against what the file can hold (each ascii value takes at least
+  // two characters, each binary item its fixed bytes) and the limit before anything is allocated.
+  const std::uint64_t body = in.size() > h.body_offset ? in.size() - h.body_offset : 0;
+  const auto least = checked_mul(vertex.count, h.format == PlyFormat::ascii ? 2 * vertex.properties.size()
+                                                                             : vertex.item_bytes());
+  if (!least || *least > body) {
+    throw Error(fmt::format("{}: data: {} vertices cannot fit in the {} bytes after the header (file truncated?)",
+                            name, vertex.count, body));
   }
+  if (vertex.count > limits.max_points) {
+    throw Error(fmt::format("{}: element vertex: {} vertices is {}", name, vertex.count,
+                            beyond_limit(Limit::points, limits.max_points)));
+  }
+  const std::uint64_t take = std::min(body, limits.max_data_bytes);
+  const std::string_view data = in.view(h.body_offset, static_cast<std::size_t>(take));
+
+  std::vector<std::size_t> slot_of_property(vertex.properties.size(), kUnread);
+  for (std::size_t s = 0; s < wanted.size(); ++s) slot_of_property[wanted[s]] = s;
+  PlyBodyReader reader(h, data, take < body, name);
+  const std::vector<float> values =
+      reader.read(static_cast<std::size_t>(vertex_it - h.elements.begin()), slot_of_property, wanted.size());
+
   // A PLY file has no image shape and no viewpoint: one row, already in the world frame.
-  cloud.width = static_cast<std::uint32_t>(got);
-  cloud.height = 1;
-  cloud.row_step = cloud.width * cloud.point_step;
   Frame frame;
-  frame.source = name;
-  xyz_from_cloud(cloud, frame, name);
+  frame.source = source;
+  frame.width = static_cast<std::uint32_t>(vertex.count);
+  frame.height = 1;
+  const std::size_t stride = wanted.size() * sizeof(float);
+  const auto* base = reinterpret_cast<const std::uint8_t*>(values.data());
+  const auto column = [&](std::size_t s) { return CoordColumn{base + s * sizeof(float), stride, false}; };
+  fill_xyz({column(0), column(1), column(2)}, static_cast<std::size_t>(vertex.count), frame.points);
+  if (wanted.size() == 6) fill_xyz({column(3), column(4), column(5)}, static_cast<std::size_t>(vertex.count), frame.normals);
   return frame;
 }
 

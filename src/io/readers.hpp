@@ -1,14 +1,17 @@
 #pragma once
-// The per-format readers behind cbostm::read_frame. Both expect an existing, non-empty regular
-// file and throw cbostm::Error whose message starts with the file name.
+// The per-format readers behind cbostm::read_frame and read_frame_from_bytes. Both take a
+// non-empty input and throw cbostm::Error whose message starts with in.name(); `source` becomes
+// Frame::source.
 #include <cbostm/frame.hpp>
+#include <cbostm/io.hpp>
 
-#include <cstdint>
-#include <filesystem>
+#include "io/input_bytes.hpp"
+
+#include <string>
 
 namespace cbostm::io {
 
-[[nodiscard]] Frame read_pcd(const std::filesystem::path& path, std::uintmax_t file_size);
-[[nodiscard]] Frame read_ply(const std::filesystem::path& path, std::uintmax_t file_size);
+[[nodiscard]] Frame read_pcd(InputBytes& in, const std::string& source, const ReadLimits& limits);
+[[nodiscard]] Frame read_ply(InputBytes& in, const std::string& source, const ReadLimits& limits);
 
 }  // namespace cbostm::io

@@ -259,7 +259,7 @@ TEST(ReadErrors, CorruptCompressedPayloadIsRefused) {
   spit(t / "big.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 300000000\nHEIGHT 1\n"
                       "POINTS 300000000\nDATA binary_compressed\n" +
                           std::string("\x10\x00\x00\x00\x00\xa4\x93\xd6", 8) + std::string(16, '\0'));
-  EXPECT_HAS(error_of(t / "big.pcd"), "compressed bytes for 3600000000 uncompressed (corrupt header)");
+  EXPECT_HAS(error_of(t / "big.pcd"), "POINTS: 300000000 points is more than the limit of 20000000 points");
 }
 
 TEST(ReadErrors, AsciiDataMistakes) {
