@@ -47,6 +47,13 @@ fs::path external_data() {
   return fs::is_directory(p, ec) ? p : fs::path();
 }
 
+std::string expected_refusal(const fs::path& p) {
+  if (p.parent_path().filename() != "pcl-test-io-fixtures") return {};
+  if (p.filename() == "all_types.pcd") return "FIELDS: no x/y/z fields (missing: x y z";
+  if (p.filename() == "invalid_height_ascii.pcd") return "HEIGHT: 'a' is not a non-negative integer";
+  return {};
+}
+
 Frame noisy_frame(std::uint32_t w, std::uint32_t h, double nan_fraction, unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<float> noise(0.0f, 0.003f);
@@ -121,6 +128,9 @@ Decoded decode_pcd_independently(const fs::path& p) {
     if (t[0] == "DATA") data = t[1];
   }
   if (counts.empty()) counts.assign(names.size(), 1);
+  // PCD v0.5 may leave out WIDTH (then WIDTH = POINTS) and HEIGHT (then 1).
+  if (d.width == 0 && n > 0) d.width = static_cast<std::uint32_t>(n);
+  if (d.height == 0) d.height = 1;
   std::size_t ix = 0, iy = 0, iz = 0, step = 0, col = 0;
   std::vector<std::size_t> offset, column;
   for (std::size_t i = 0; i < names.size(); ++i) {

@@ -35,6 +35,11 @@ void spit(const fs::path& p, const std::string& bytes);
 // The external data folder, or empty when it is not there.
 fs::path external_data();
 
+// For the external files read_frame must refuse (pcl-test-io-fixtures: all_types.pcd has no
+// x/y/z, invalid_height_ascii.pcd has "HEIGHT a", which PCL refuses too), a part of the message
+// expected; empty for every file that must read.
+std::string expected_refusal(const fs::path& p);
+
 // An organised w x h frame of a wall ~2 m away with noise, about `nan_fraction` NaN points, and a
 // non-trivial W_T_S; fixed seed so a failure replays.
 Frame noisy_frame(std::uint32_t w, std::uint32_t h, double nan_fraction, unsigned seed);

@@ -176,6 +176,7 @@ TEST(NormalsExternal, EveryFileAgainstPclPointNormal) {
     const int rc =
         p.extension() == ".pcd" ? pcl::io::loadPCDFile(p.string(), blob) : pcl::io::loadPLYFile(p.string(), blob);
     if (rc != 0) continue;  // files PCL cannot read are the other tests' business
+    if (!expected_refusal(p).empty()) continue;  // read by PCL into a blob, but no x/y/z: refused by us
     const auto has = [&](const char* n) {
       return std::any_of(blob.fields.begin(), blob.fields.end(), [&](const auto& f) { return f.name == n; });
     };

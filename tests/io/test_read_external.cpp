@@ -65,6 +65,15 @@ TEST(ReadExternal, EveryPcdMatchesIndependentDecoderAndPcl) {
   ASSERT_GE(files.size(), 30u);
   for (const auto& p : files) {
     SCOPED_TRACE(p.string());
+    if (const std::string why = expected_refusal(p); !why.empty()) {
+      EXPECT_THROW(
+          try { (void)read_frame(p); } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+            throw;
+          },
+          Error);
+      continue;
+    }
     const Frame f = read_frame(p);
     const Decoded d = decode_pcd_independently(p);
     EXPECT_EQ(f.width, d.points.empty() ? 0u : d.width);
@@ -176,6 +185,24 @@ TEST(ReadExternal, OddLayouts) {
     const Frame f = read_frame(k / "kiwi_qvga/inputCloud0.pcd");
     EXPECT_EQ(f.width, 320u);
     EXPECT_EQ(f.height, 240u);
+  }
+}
+
+// What PCL's own test_io.cpp asserts about its fixtures (pcl-test-io-fixtures/EXPECTED.md).
+TEST(ReadExternal, PclTestIoFixtures) {
+  REQUIRE_EXTERNAL(root);
+  const fs::path d = root / "pcl-test-io-fixtures";
+  if (!fs::is_directory(d)) GTEST_SKIP() << "no " << d;
+  {
+    const Frame f = read_frame(d / "complex_ascii.pcd");
+    ASSERT_EQ(f.size(), 1u);
+    EXPECT_EQ(f.points[0], Eigen::Vector3f(-69.234001f, -65.460999f, 19.173f));
+  }
+  for (const char* name : {"incomplete_ascii.pcd", "incomplete_height_ascii.pcd"}) {
+    const Frame f = read_frame(d / name);
+    EXPECT_EQ(f.width, 2u) << name;
+    EXPECT_EQ(f.height, 1u) << name;
+    EXPECT_EQ(f.size(), 2u) << name;
   }
 }
 
