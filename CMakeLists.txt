@@ -14,6 +14,7 @@ option(BUILD_SHARED_LIBS "Build libcbostm as a shared library (keeps PCL a priva
 option(CBOSTM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CBOSTM_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(CBOSTM_WARNINGS_AS_ERRORS "Treat warnings in our code as errors" OFF)
+option(CBOSTM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; ASan + UBSan)" OFF)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

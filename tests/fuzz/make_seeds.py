@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Writes the generated part of the seed and regression corpora (the copied part is listed in
+docs/fuzzing.md): small PCD and PLY files in every encoding, and small reproductions of the
+defects of issue 14. Run from anywhere; writes beside this script. Deterministic."""
+import os
+import random
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def put(folder, name, data):
+    os.makedirs(os.path.join(HERE, folder), exist_ok=True)
+    with open(os.path.join(HERE, folder, name), "wb") as f:
+        f.write(data if isinstance(data, bytes) else data.encode())
+
+
+def lzf_literals(raw):
+    """Valid LZF made of literal runs only (control byte n-1, then n <= 32 bytes)."""
+    out = bytearray()
+    for i in range(0, len(raw), 32):
+        chunk = raw[i:i + 32]
+        out.append(len(chunk) - 1)
+        out += chunk
+    return bytes(out)
+
+
+def pcd_header(fields, sizes, types, counts, w, h, data):
+    return ("# .PCD v0.7\nVERSION 0.7\nFIELDS %s\nSIZE %s\nTYPE %s\nCOUNT %s\nWIDTH %d\nHEIGHT %d\n"
+            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\nDATA %s\n" % (
+                " ".join(fields), " ".join(map(str, sizes)), " ".join(types), " ".join(map(str, counts)),
+                w, h, w * h, data))
+
+
+rng = random.Random(14)
+W, H = 4, 3
+pts = [(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(1, 3)) for _ in range(W * H)]
+pts[5] = (float("nan"),) * 3
+normals = [(0.0, 0.0, -1.0)] * (W * H)
+
+# PCD: x y z in three encodings, then rgb + normals, double x y z with padding.
+put("corpus/pcd", "xyz_ascii.pcd", pcd_header("x y z".split(), [4] * 3, "FFF", [1] * 3, W, H, "ascii") +
+    "".join("%r %r %r\n" % p for p in pts).replace("nan", "nan"))
+raw = b"".join(struct.pack("<3f", *p) for p in pts)
+put("corpus/pcd", "xyz_binary.pcd", pcd_header("x y z".split(), [4] * 3, "FFF", [1] * 3, W, H, "binary").encode() + raw)
+planar = b"".join(struct.pack("<%df" % (W * H), *[p[a] for p in pts]) for a in range(3))
+packed = lzf_literals(planar)
+put("corpus/pcd", "xyz_compressed.pcd", pcd_header("x y z".split(), [4] * 3, "FFF", [1] * 3, W, H,
+                                                   "binary_compressed").encode() +
+    struct.pack("<II", len(packed), len(planar)) + packed)
+f6 = "x y z rgb normal_x normal_y normal_z".split()
+raw6 = b"".join(struct.pack("<3fI3f", *p, 0xff8040, *n) for p, n in zip(pts, normals))
+put("corpus/pcd", "normals_binary.pcd", pcd_header(f6, [4] * 7, "FFFUFFF", [1] * 7, W, H, "binary").encode() + raw6)
+planar6 = b"".join(struct.pack("<%d%s" % (W * H, "I" if a == 3 else "f"),
+                               *[(p + (0xff8040,) + n)[a] for p, n in zip(pts, normals)]) for a in range(7))
+packed6 = lzf_literals(planar6)
+put("corpus/pcd", "normals_compressed.pcd", pcd_header(f6, [4] * 7, "FFFUFFF", [1] * 7, W, H,
+                                                       "binary_compressed").encode() +
+    struct.pack("<II", len(packed6), len(planar6)) + packed6)
+put("corpus/pcd", "double_padding_binary.pcd",
+    pcd_header("label x _ y z".split(), [4, 8, 1, 8, 8], "UFUFF", [1, 1, 3, 1, 1], W, 1, "binary").encode() +
+    b"".join(struct.pack("<Id3sdd", i, *pts[i][:1], b"pad", *pts[i][1:]) for i in range(W)))
+
+# PLY: ascii with normals and a face list, binary little and big endian with lists and colours.
+ply_head = ("ply\nformat %s 1.0\nelement vertex %d\nproperty float x\nproperty float y\nproperty float z\n"
+            "property float nx\nproperty float ny\nproperty float nz\nproperty uchar red\nproperty uchar green\n"
+            "property uchar blue\nproperty list uchar int flags\nelement face 1\n"
+            "property list uchar int vertex_indices\nend_header\n")
+finite = [p for p in pts if p[0] == p[0]]
+put("corpus/ply", "normals_ascii.ply", ply_head % ("ascii", len(finite)) +
+    "".join("%r %r %r 0 0 -1 10 20 30 2 7 8\n" % p for p in finite) + "3 0 1 2\n")
+for order, fmt in (("<", "binary_little_endian"), (">", "binary_big_endian")):
+    body = b"".join(struct.pack(order + "6f3BBii", *p, 0, 0, -1, 10, 20, 30, 2, 7, 8) for p in finite)
+    body += struct.pack(order + "Biii", 3, 0, 1, 2)
+    put("corpus/ply", "normals_%s.ply" % fmt, (ply_head % (fmt, len(finite))).encode() + body)
+put("corpus/ply", "double_xyz_be.ply", b"ply\nformat binary_big_endian 1.0\nelement vertex 2\nproperty double x\n"
+    b"property double y\nproperty double z\nproperty uchar flag\nend_header\n" +
+    struct.pack(">3dB3dB", 1.5, -2.0, 3.25, 1, 4.0, 5.0, -6.5, 0))
+
+# Regressions: small reproductions of issue 14's defects.
+fields, sizes, types, counts = ["x", "y", "z"], [4] * 3, ["F"] * 3, [1] * 3
+left = (1 << 33) - 12
+while left >= 8000000:
+    fields.append("_"), sizes.append(8), types.append("U"), counts.append(1000000)
+    left -= 8000000
+while left >= 4000000:
+    fields.append("_"), sizes.append(4), types.append("U"), counts.append(1000000)
+    left -= 4000000
+fields.append("_"), sizes.append(4), types.append("U"), counts.append(left // 4)
+wrap = ("VERSION 0.7\nFIELDS %s\nSIZE %s\nTYPE %s\nCOUNT %s\nWIDTH 2147483648\nHEIGHT 1\nPOINTS 2147483648\n"
+        "DATA binary\n" % (" ".join(fields), " ".join(map(str, sizes)), " ".join(types), " ".join(map(str, counts))))
+put("regressions/pcd", "issue14_points_times_size_wraps.pcd", wrap.encode() + bytes(64))
+ascii_head = ("VERSION 0.7\nFIELDS label x y z\nSIZE 4 4 4 4\nTYPE U F F F\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+              "POINTS 2\nDATA ascii\n")
+for word in ("COLUMNS", "FIELDS", "DATA", "POINTS"):
+    put("regressions/pcd", "issue14_ascii_value_%s.pcd" % word.lower(), ascii_head + "%s 1 2 3\n%s 4 5 6\n" % (word, word))
+put("regressions/pcd", "issue14_ascii_points_line.pcd", ascii_head + "POINTS 99999999999\nDATA ascii\n")
+bomb = ("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\n"
+        "DATA binary_compressed\n").encode()
+put("regressions/pcd", "issue14_lzf_bomb_100M.pcd", bomb + struct.pack("<II", 4000, 1200000000) + bytes(4000))
+put("regressions/pcd", "issue14_lzf_bomb_ratio.pcd",
+    bomb.replace(b"100000000", b"300000") + struct.pack("<II", 4000, 3600000) + bytes(4000))
+put("regressions/ply", "issue14_vertex_list_two_entries.ply",
+    "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+    "property list uchar float extra\nend_header\n1 2 3 2 0.5 0.25\n4 5 6 3 1 2 3\n")
+put("regressions/ply", "issue14_uchar_after_blue.ply",
+    "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+    "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar quality\nend_header\n"
+    "1 2 3 10 20 30 40\n4 5 6 11 21 31 41\n")
