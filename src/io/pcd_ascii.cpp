@@ -60,7 +60,8 @@ void decode_ascii_pcd(std::string_view data, bool more_follows, const PcdHeader&
     if (tok.empty()) continue;
     if (tok.size() != per_point) {
       throw Error(fmt::format("{}: data: line {}: {} values, expected {} (sum of COUNT)", name, line_no,
-                              tok.size() > per_point ? "more than " + std::to_string(per_point) : std::to_string(tok.size()),
+                              tok.size() > per_point ? "more than " + std::to_string(per_point)
+                                                     : std::to_string(tok.size()),
                               per_point));
     }
     for (std::size_t k = 0; k < wanted.size(); ++k) {

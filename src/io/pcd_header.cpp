@@ -67,7 +67,8 @@ class HeaderParser {
     int line_no = 0;
     while (pos < text.size()) {
       if (static_cast<std::uint64_t>(line_no) >= limits_.max_header_lines) {
-        fail(line_no + 1, "header", "no DATA line yet: " + beyond_limit(Limit::header_lines, limits_.max_header_lines));
+        fail(line_no + 1, "header",
+             "no DATA line yet: " + beyond_limit(Limit::header_lines, limits_.max_header_lines));
       }
       const std::size_t nl = text.find('\n', pos);
       // A line cut where the header limit cut the text is not judged: the limit is the error.
@@ -182,13 +183,15 @@ class HeaderParser {
       if (key == "SIZE") {
         const auto v = to_uint(t);
         if (!v || (*v != 1 && *v != 2 && *v != 4 && *v != 8)) {
-          fail(line_no, key, fmt::format("field {} has size {} (expected 1, 2, 4 or 8)", quote_value(f.name), quote_value(t)));
+          fail(line_no, key,
+               fmt::format("field {} has size {} (expected 1, 2, 4 or 8)", quote_value(f.name), quote_value(t)));
         }
         f.size = static_cast<unsigned>(*v);
       } else if (key == "TYPE") {
         const char c = t.size() == 1 ? static_cast<char>(std::toupper(static_cast<unsigned char>(t[0]))) : '?';
         if (c != 'I' && c != 'U' && c != 'F') {
-          fail(line_no, key, fmt::format("field {} has type {} (expected I, U or F)", quote_value(f.name), quote_value(t)));
+          fail(line_no, key,
+               fmt::format("field {} has type {} (expected I, U or F)", quote_value(f.name), quote_value(t)));
         }
         // Padding ("_") is skipped by every reader, so only real fields must make sense.
         if (f.name != "_" && !size_fits_type(c, f.size)) {
@@ -201,7 +204,8 @@ class HeaderParser {
         const auto v = to_uint(t);
         if (!v || *v == 0 || *v > 1'000'000) {
           fail(line_no, key,
-               fmt::format("field {} has count {} (expected an integer from 1 to 1000000)", quote_value(f.name), quote_value(t)));
+               fmt::format("field {} has count {} (expected an integer from 1 to 1000000)", quote_value(f.name),
+                           quote_value(t)));
         }
         f.count = static_cast<unsigned>(*v);
       }

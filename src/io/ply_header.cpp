@@ -99,7 +99,9 @@ PlyHeader parse_ply_header(std::string_view text, std::uint64_t file_size, const
     if (tok.empty() || tok[0] == "comment" || tok[0] == "obj_info") continue;
     if (tok[0] == "format") {
       if (have_format) fail(line_no, "format: given twice");
-      if (tok.size() != 3) fail(line_no, "format: expected ascii, binary_little_endian or binary_big_endian with a version");
+      if (tok.size() != 3) {
+        fail(line_no, "format: expected ascii, binary_little_endian or binary_big_endian with a version");
+      }
       if (tok[1] == "ascii") {
         h.format = PlyFormat::ascii;
       } else if (tok[1] == "binary_little_endian") {
@@ -149,7 +151,8 @@ PlyHeader parse_ply_header(std::string_view text, std::uint64_t file_size, const
       }
       for (const auto& q : e.properties) {
         if (q.name == p.name) {
-          fail(line_no, fmt::format("property: {} given twice in element {}", quote_value(p.name), quote_value(e.name)));
+          fail(line_no,
+               fmt::format("property: {} given twice in element {}", quote_value(p.name), quote_value(e.name)));
         }
       }
       e.properties.push_back(std::move(p));

@@ -46,22 +46,19 @@ class BinaryCursor {
     pos_ += static_cast<std::size_t>(n);
     return true;
   }
-  // An unsigned list count; nothing at the end of the data.
-  [[nodiscard]] std::optional<std::uint64_t> count(PlyType t) {
-    const std::size_t n = ply_type_size(t);
+  // A list's entry count (negative when the file says so); nothing at the end of the data.
+  [[nodiscard]] std::optional<std::int64_t> count(PlyType t) {
     std::array<unsigned char, 8> b{};
-    if (!take(b.data(), n)) return std::nullopt;
-    std::uint64_t v = 0;
+    if (!take(b.data(), ply_type_size(t))) return std::nullopt;
     switch (t) {
-      case PlyType::int8: v = static_cast<std::uint64_t>(std::max<std::int8_t>(as<std::int8_t>(b), 0)); break;
-      case PlyType::uint8: v = as<std::uint8_t>(b); break;
-      case PlyType::int16: v = static_cast<std::uint64_t>(std::max<std::int16_t>(as<std::int16_t>(b), 0)); break;
-      case PlyType::uint16: v = as<std::uint16_t>(b); break;
-      case PlyType::int32: v = static_cast<std::uint64_t>(std::max<std::int32_t>(as<std::int32_t>(b), 0)); break;
-      case PlyType::uint32: v = as<std::uint32_t>(b); break;
-      default: return std::nullopt;
+      case PlyType::int8: return as<std::int8_t>(b);
+      case PlyType::uint8: return as<std::uint8_t>(b);
+      case PlyType::int16: return as<std::int16_t>(b);
+      case PlyType::uint16: return as<std::uint16_t>(b);
+      case PlyType::int32: return as<std::int32_t>(b);
+      case PlyType::uint32: return as<std::uint32_t>(b);
+      default: return std::nullopt;  // the header refuses float counts
     }
-    return v;
   }
   // A float or double coordinate as the float the frame stores; nothing at the end of the data.
   [[nodiscard]] std::optional<float> coordinate(PlyType t) {
@@ -124,7 +121,11 @@ class AsciiCursor {
 class PlyBodyReader {
  public:
   PlyBodyReader(const PlyHeader& h, std::string_view body, bool more_follows, const std::string& name)
-      : h_(h), body_(body), more_follows_(more_follows), name_(name), binary_(body, h.format == PlyFormat::binary_big_endian),
+      : h_(h),
+        body_(body),
+        more_follows_(more_follows),
+        name_(name),
+        binary_(body, h.format == PlyFormat::binary_big_endian),
         ascii_(body, h.end_line) {}
 
   // Reads the vertex element (index v) into `values`, wanted.size() floats per vertex, after
@@ -169,7 +170,12 @@ class PlyBodyReader {
         const PlyProperty& p = e.properties[k];
         if (p.is_list) {
           const auto n = binary_.count(p.count_type);
-          const auto bytes = n ? checked_mul(*n, ply_type_size(p.type)) : std::nullopt;
+          if (!n) ends_early(e, i);
+          if (*n < 0) {
+            throw Error(fmt::format("{}: data: element {} item {}: list {} has the negative count {}", name_,
+                                    quote_value(e.name), i, quote_value(p.name), *n));
+          }
+          const auto bytes = checked_mul(static_cast<std::uint64_t>(*n), ply_type_size(p.type));
           if (!bytes || !binary_.skip(*bytes)) ends_early(e, i);
         } else if (slot(k) != kUnread) {
           const auto f = binary_.coordinate(p.type);
@@ -184,7 +190,8 @@ class PlyBodyReader {
     if (!ascii_.next(tok_)) ends_early(e, i);
     std::size_t t = 0;
     const auto expected = [&](const std::string& why) {
-      throw Error(fmt::format("{}: data: line {}: element {} item {}: {}", name_, ascii_.line(), quote_value(e.name), i, why));
+      throw Error(fmt::format("{}: data: line {}: element {} item {}: {}", name_, ascii_.line(), quote_value(e.name),
+                              i, why));
     };
     for (std::size_t k = 0; k < e.properties.size(); ++k) {
       const PlyProperty& p = e.properties[k];
@@ -194,10 +201,13 @@ class PlyBodyReader {
         const std::string_view c = tok_[t++];
         const auto [end, ec] = std::from_chars(c.data(), c.data() + c.size(), n);
         if (ec != std::errc() || end != c.data() + c.size()) {
-          expected(fmt::format("list {} has count {}, not a non-negative integer", quote_value(p.name), quote_value(c)));
+          expected(
+              fmt::format("list {} has count {}, not a non-negative integer", quote_value(p.name), quote_value(c)));
         }
-        if (n > tok_.size() - t) expected(fmt::format("list {} has {} entries, fewer than its count {}", quote_value(p.name),
-                                                      tok_.size() - t, n));
+        if (n > tok_.size() - t) {
+          expected(fmt::format("list {} has {} entries, fewer than its count {}", quote_value(p.name),
+                               tok_.size() - t, n));
+        }
         t += static_cast<std::size_t>(n);
       } else if (slot(k) != kUnread) {
         const auto f = parse_coordinate(tok_[t], p.type == PlyType::float64);
@@ -300,7 +310,9 @@ Frame read_ply(InputBytes& in, const std::string& source, const ReadLimits& limi
   const auto* base = reinterpret_cast<const std::uint8_t*>(values.data());
   const auto column = [&](std::size_t s) { return CoordColumn{base + s * sizeof(float), stride, false}; };
   fill_xyz({column(0), column(1), column(2)}, static_cast<std::size_t>(vertex.count), frame.points);
-  if (wanted.size() == 6) fill_xyz({column(3), column(4), column(5)}, static_cast<std::size_t>(vertex.count), frame.normals);
+  if (wanted.size() == 6) {
+    fill_xyz({column(3), column(4), column(5)}, static_cast<std::size_t>(vertex.count), frame.normals);
+  }
   return frame;
 }
 

@@ -87,7 +87,8 @@ TEST(ReadHostile, QuarterMillionPaddingFieldsWithHugeCounts) {
                            "\nWIDTH 4294967295\nHEIGHT 1\nPOINTS 4294967295\nDATA binary\n";
   spit(t / "fields.pcd", head + std::string(16, '\0'));
   EXPECT_HAS(error_of(t / "fields.pcd"), "FIELDS: 275003 fields is more than the limit of 1000 fields");
-  EXPECT_HAS(error_of(t / "fields.pcd", no_limits()), "POINTS: 4294967295 points of 2200000000012 bytes (more than 2^64");
+  EXPECT_HAS(error_of(t / "fields.pcd", no_limits()),
+             "POINTS: 4294967295 points of 2200000000012 bytes (more than 2^64");
 }
 
 // A first value that looks like a header keyword made PCL's ascii reader parse it as a header
@@ -108,15 +109,30 @@ TEST(ReadHostile, AsciiValuesThatLookLikeHeaderKeywords) {
   // In x it is not a number, said with its line.
   spit(t / "x.pcd", head + "1 COLUMNS 2 3\n1 4 5 6\n");
   EXPECT_HAS(error_of(t / "x.pcd"), "x.pcd: data: line 11: x value 'COLUMNS' is not a number");
+  // PCL took this first line for "POINTS 900000000" and allocated 14 GB; it is a point.
+  spit(t / "huge.pcd", head + "POINTS 900000000 2 3\n1 4 5 6\n");
+  const Frame g = read_frame(t / "huge.pcd");
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_EQ(g.points[0], Eigen::Vector3f(9e8f, 2, 3));
   // A header-like data line with a huge POINTS is only a short line.
   spit(t / "points.pcd", head + "POINTS 999999999999\n");
   EXPECT_HAS(error_of(t / "points.pcd"), "data: line 11: 2 values, expected 4");
 }
 
 // PCL's PLY reader asserted on a vertex list property with two or more entries and on a uchar
-// property after blue; both are valid PLY.
+// property after blue (SIGABRT at ply_io.cpp:329 and :298 in PCL 1.13); both are valid PLY.
 TEST(ReadHostile, PlyVertexListsAndColoursInAnyOrder) {
   TempDir t;
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                           "property float z\n";
+  spit(t / "int_list.ply", head + "property list uchar int extra\nend_header\n1 2 3 2 5 6\n4 5 6 3 1 2 3\n");
+  spit(t / "blue.ply", head + "property uchar blue\nproperty uchar quality\nend_header\n1 2 3 30 40\n4 5 6 31 41\n");
+  for (const char* name : {"int_list.ply", "blue.ply"}) {
+    const Frame g = read_frame(t / name);
+    ASSERT_EQ(g.size(), 2u) << name;
+    EXPECT_EQ(g.points[0], Eigen::Vector3f(1, 2, 3)) << name;
+    EXPECT_EQ(g.points[1], Eigen::Vector3f(4, 5, 6)) << name;
+  }
   spit(t / "list.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty list uchar float extra\n"
                        "property float y\nproperty float z\nend_header\n1 2 0.5 0.25 2 3\n4 3 1 2 3 5 6\n");
   Frame f = read_frame(t / "list.ply");
@@ -146,7 +162,8 @@ TEST(ReadHostile, PlyVertexListsAndColoursInAnyOrder) {
   EXPECT_HAS(error_of(t / "cut.ply"), "cut.ply: data: the file ends in element 'vertex' item 1 of 2");
   spit(t / "shortlist.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
                             "property float z\nproperty list uchar int l\nend_header\n1 2 3 9 1 2\n");
-  EXPECT_HAS(error_of(t / "shortlist.ply"), "line 9: element 'vertex' item 0: list 'l' has 2 entries, fewer than its count 9");
+  EXPECT_HAS(error_of(t / "shortlist.ply"),
+             "line 9: element 'vertex' item 0: list 'l' has 2 entries, fewer than its count 9");
 }
 
 TEST(ReadHostile, LzfBombsAreRefusedBeforeAllocating) {
@@ -207,7 +224,8 @@ TEST(ReadHostile, LimitsCanBeRaisedOrLoweredThroughTheEnvironment) {
   // Header limits: lines and bytes.
   ReadLimits small;
   small.max_header_lines = 4;
-  EXPECT_HAS(error_of(t / "three.pcd", small), "header line 5: header: no DATA line yet: more than the limit of 4 header lines");
+  EXPECT_HAS(error_of(t / "three.pcd", small),
+             "header line 5: header: no DATA line yet: more than the limit of 4 header lines");
   small = {};
   small.max_header_bytes = 40;
   EXPECT_HAS(error_of(t / "three.pcd", small), "the header is more than the limit of 40 header bytes");
@@ -242,7 +260,8 @@ TEST(ReadHostile, MessagesEscapeAndCutWhatTheyQuote) {
                                 "memory\t.ply");
     ADD_FAILURE() << "read a non-number";
   } catch (const Error& err) {
-    EXPECT_HAS(std::string(err.what()), "memory\\t.ply: data: line 8: element 'vertex' item 0: y value '\\x80\\x81' is not a number");
+    EXPECT_HAS(std::string(err.what()),
+               "memory\\t.ply: data: line 8: element 'vertex' item 0: y value '\\x80\\x81' is not a number");
   }
 }
 
