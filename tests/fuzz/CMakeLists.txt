@@ -2,11 +2,14 @@
 #
 # Always: replay_corpus, a small driver that feeds every file of the seed and regression corpora
 # through the readers, registered as the CTest test fuzz_corpus_replay (no clang needed).
-# With -DCBOSTM_FUZZ=ON and clang: the libFuzzer targets fuzz_pcd and fuzz_ply, built with ASan,
-# UBSan and coverage instrumentation over the reader sources (tools/fuzz.sh builds and runs them).
-set(CBOSTM_FUZZ_TARGETS pcd ply)
+# With -DCBOSTM_FUZZ=ON and clang: the libFuzzer targets, built with ASan, UBSan and coverage
+# instrumentation (tools/fuzz.sh builds and runs them): fuzz_pcd and fuzz_ply over the frame
+# reader sources, fuzz_site, fuzz_template and fuzz_predictions over those readers' sources.
+set(CBOSTM_FUZZ_FRAME_TARGETS pcd ply)
+set(CBOSTM_FUZZ_FILE_TARGETS site template predictions)
+set(CBOSTM_FUZZ_TARGETS ${CBOSTM_FUZZ_FRAME_TARGETS} ${CBOSTM_FUZZ_FILE_TARGETS})
 
-add_executable(replay_corpus replay_corpus.cpp fuzz_input.cpp)
+add_executable(replay_corpus replay_corpus.cpp fuzz_input.cpp fuzz_file_input.cpp)
 target_link_libraries(replay_corpus PRIVATE cbostm::cbostm)
 cbostm_target_options(replay_corpus)
 set(replay_dirs)
@@ -31,12 +34,29 @@ if(CBOSTM_FUZZ)
   target_link_libraries(cbostm_readers_fuzz PUBLIC Eigen3::Eigen fmt::fmt)
   cbostm_target_options(cbostm_readers_fuzz)
   cbostm_link_pcl(cbostm_readers_fuzz)
+  # The site, template and predictions readers with what they call, instrumented the same way.
+  set(file_reader_sources site.cpp yaml_util.cpp pose.cpp template_store.cpp occupancy.cpp atomic_file.cpp
+      eval/predictions_csv.cpp)
+  list(TRANSFORM file_reader_sources PREPEND ${PROJECT_SOURCE_DIR}/src/)
+  add_library(cbostm_file_readers_fuzz STATIC ${file_reader_sources})
+  target_include_directories(cbostm_file_readers_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+  target_compile_features(cbostm_file_readers_fuzz PUBLIC cxx_std_20)
+  target_compile_options(cbostm_file_readers_fuzz PUBLIC ${sanitize} PRIVATE -fsanitize=fuzzer-no-link)
+  target_link_options(cbostm_file_readers_fuzz PUBLIC -fsanitize=address,undefined)
+  target_link_libraries(cbostm_file_readers_fuzz PUBLIC Eigen3::Eigen fmt::fmt yaml-cpp)
+  cbostm_target_options(cbostm_file_readers_fuzz)
   foreach(t ${CBOSTM_FUZZ_TARGETS})
-    add_executable(fuzz_${t} fuzz_reader.cpp fuzz_input.cpp)
-    target_compile_definitions(fuzz_${t} PRIVATE CBOSTM_FUZZ_FORMAT="${t}")
+    if(t IN_LIST CBOSTM_FUZZ_FRAME_TARGETS)
+      add_executable(fuzz_${t} fuzz_reader.cpp fuzz_input.cpp)
+      target_compile_definitions(fuzz_${t} PRIVATE CBOSTM_FUZZ_FORMAT="${t}" CBOSTM_FUZZ_FRAME=1)
+      target_link_libraries(fuzz_${t} PRIVATE cbostm_readers_fuzz)
+    else()
+      add_executable(fuzz_${t} fuzz_reader.cpp fuzz_file_input.cpp)
+      target_compile_definitions(fuzz_${t} PRIVATE CBOSTM_FUZZ_FORMAT="${t}" CBOSTM_FUZZ_FRAME=0)
+      target_link_libraries(fuzz_${t} PRIVATE cbostm_file_readers_fuzz)
+    endif()
     target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(fuzz_${t} PRIVATE cbostm_readers_fuzz)
     cbostm_target_options(fuzz_${t})
   endforeach()
 endif()

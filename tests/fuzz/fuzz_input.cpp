@@ -3,7 +3,6 @@
 #include <cbostm/error.hpp>
 #include <cbostm/io.hpp>
 
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -21,7 +20,7 @@ ReadLimits fuzz_limits() {
 
 }  // namespace
 
-void read_one(std::string_view bytes, const std::string& format) {
+void read_frame_input(std::string_view bytes, const std::string& format) {
   try {
     const Frame f = read_frame_from_bytes(bytes, "input." + format, fuzz_limits());
     // What every caller relies on: the shape matches the points, normals are none or one each.

@@ -6,8 +6,16 @@
 
 namespace cbostm::fuzz {
 
-// Reads `bytes` as a file of `format` ("pcd" or "ply"). Returns normally for a frame or a
-// cbostm::Error; any other exception is a finding and is thrown on.
-void read_one(std::string_view bytes, const std::string& format);
+// Reads `bytes` as a frame file of `format` ("pcd" or "ply"), in memory. Returns normally for a
+// frame or a cbostm::Error; any other exception is a finding and is thrown on; a frame that
+// breaks Frame's invariants aborts.
+void read_frame_input(std::string_view bytes, const std::string& format);
+
+// Reads `bytes` as a site file ("site"), a template file ("template") or a predictions CSV
+// ("predictions"). These readers take a path: the bytes are written to one temporary file per
+// process first. Returns normally for a result or a cbostm::Error.
+void read_file_input(std::string_view bytes, const std::string& format);
+
+[[nodiscard]] inline bool is_frame_format(const std::string& format) { return format == "pcd" || format == "ply"; }
 
 }  // namespace cbostm::fuzz

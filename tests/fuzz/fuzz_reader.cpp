@@ -1,4 +1,5 @@
-// libFuzzer entry point for one reader, picked at build time by CBOSTM_FUZZ_FORMAT (pcd, ply).
+// libFuzzer entry point for one reader, picked at build time by CBOSTM_FUZZ_FORMAT (pcd, ply,
+// site, template, predictions).
 #include "fuzz_input.hpp"
 
 #include <cstddef>
@@ -6,6 +7,11 @@
 #include <string_view>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  cbostm::fuzz::read_one(std::string_view(reinterpret_cast<const char*>(data), size), CBOSTM_FUZZ_FORMAT);
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+#if CBOSTM_FUZZ_FRAME
+  cbostm::fuzz::read_frame_input(bytes, CBOSTM_FUZZ_FORMAT);
+#else
+  cbostm::fuzz::read_file_input(bytes, CBOSTM_FUZZ_FORMAT);
+#endif
   return 0;
 }

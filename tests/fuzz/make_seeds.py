@@ -95,15 +95,17 @@ ascii_head = ("VERSION 0.7\nFIELDS label x y z\nSIZE 4 4 4 4\nTYPE U F F F\nCOUN
 for word in ("COLUMNS", "FIELDS", "DATA", "POINTS"):
     put("regressions/pcd", "issue14_ascii_value_%s.pcd" % word.lower(), ascii_head + "%s 1 2 3\n%s 4 5 6\n" % (word, word))
 put("regressions/pcd", "issue14_ascii_points_line.pcd", ascii_head + "POINTS 99999999999\nDATA ascii\n")
+# PCL 1.13 took this first line for "POINTS 900000000" and allocated 14 GB for it.
+put("regressions/pcd", "issue14_ascii_points_value.pcd", ascii_head + "POINTS 900000000 2 3\n1 4 5 6\n")
 bomb = ("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\n"
         "DATA binary_compressed\n").encode()
 put("regressions/pcd", "issue14_lzf_bomb_100M.pcd", bomb + struct.pack("<II", 4000, 1200000000) + bytes(4000))
 put("regressions/pcd", "issue14_lzf_bomb_ratio.pcd",
     bomb.replace(b"100000000", b"300000") + struct.pack("<II", 4000, 3600000) + bytes(4000))
+# Both made PCL 1.13's PLYReader abort on an assertion (ply_io.cpp:329 and :298).
 put("regressions/ply", "issue14_vertex_list_two_entries.ply",
     "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
-    "property list uchar float extra\nend_header\n1 2 3 2 0.5 0.25\n4 5 6 3 1 2 3\n")
+    "property list uchar int extra\nend_header\n1 2 3 2 5 6\n4 5 6 3 1 2 3\n")
 put("regressions/ply", "issue14_uchar_after_blue.ply",
     "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
-    "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar quality\nend_header\n"
-    "1 2 3 10 20 30 40\n4 5 6 11 21 31 41\n")
+    "property uchar blue\nproperty uchar quality\nend_header\n1 2 3 30 40\n4 5 6 31 41\n")

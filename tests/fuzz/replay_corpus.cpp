@@ -1,6 +1,7 @@
-// Replays corpus files through the readers: replay_corpus FORMAT DIR [DIR...] [FORMAT DIR...].
+// Replays corpus files through the readers: replay_corpus FORMAT DIR [DIR...] [FORMAT DIR...],
+// FORMAT one of pcd ply site template predictions.
 // Every file must give a frame or a cbostm::Error; a crash or any other exception fails the run.
-// Prints one line per directory, so a failure names the file that caused it.
+// Prints each file's name before reading it, so a crash names the file that caused it.
 #include "fuzz_input.hpp"
 
 #include <algorithm>
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
   std::size_t total = 0;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "pcd" || arg == "ply") {
+    if (arg == "pcd" || arg == "ply" || arg == "site" || arg == "template" || arg == "predictions") {
       format = arg;
       continue;
     }
@@ -35,11 +36,17 @@ int main(int argc, char** argv) {
     for (const auto& p : files) {
       std::ifstream in(p, std::ios::binary);
       const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      std::fprintf(stderr, "%s\r", p.filename().string().c_str());
+      // Named before it is read, so that a crash shows which file caused it.
+      std::printf("  %s\n", p.filename().string().c_str());
+      std::fflush(stdout);
       try {
-        cbostm::fuzz::read_one(bytes, format);
+        if (cbostm::fuzz::is_frame_format(format)) {
+          cbostm::fuzz::read_frame_input(bytes, format);
+        } else {
+          cbostm::fuzz::read_file_input(bytes, format);
+        }
       } catch (const std::exception& e) {
-        std::fprintf(stderr, "\n%s: not a cbostm::Error: %s\n", p.string().c_str(), e.what());
+        std::fprintf(stderr, "%s: not a cbostm::Error: %s\n", p.string().c_str(), e.what());
         return 1;
       }
     }
