@@ -35,7 +35,7 @@ if(CBOSTM_FUZZ)
   cbostm_target_options(cbostm_readers_fuzz)
   cbostm_link_pcl(cbostm_readers_fuzz)
   # The site, template and predictions readers with what they call, instrumented the same way.
-  set(file_reader_sources site.cpp yaml_util.cpp pose.cpp template_store.cpp occupancy.cpp atomic_file.cpp
+  set(file_reader_sources site.cpp yaml_util.cpp pose.cpp area.cpp template_store.cpp occupancy.cpp atomic_file.cpp
       eval/predictions_csv.cpp)
   list(TRANSFORM file_reader_sources PREPEND ${PROJECT_SOURCE_DIR}/src/)
   add_library(cbostm_file_readers_fuzz STATIC ${file_reader_sources})
