@@ -205,20 +205,18 @@ TEST(ReadHostile, LimitsCanBeRaisedOrLoweredThroughTheEnvironment) {
   TempDir t;
   spit(t / "three.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n"
                         "1 2 3\n4 5 6\n7 8 9\n");
-  ::setenv("CBOSTM_READ_MAX_POINTS", "2", 1);
-  try {
-    (void)read_frame(t / "three.pcd");
-    ADD_FAILURE() << "read beyond CBOSTM_READ_MAX_POINTS=2";
-  } catch (const Error& e) {
-    EXPECT_HAS(std::string(e.what()), "POINTS: 3 points is more than the limit of 2 points");
-  }
-  ::setenv("CBOSTM_READ_MAX_POINTS", "lots", 1);
-  try {
-    (void)read_frame(t / "three.pcd");
-    ADD_FAILURE() << "read with CBOSTM_READ_MAX_POINTS=lots";
-  } catch (const Error& e) {
-    EXPECT_HAS(std::string(e.what()), "environment CBOSTM_READ_MAX_POINTS: 'lots' is not a positive integer");
-  }
+  // read_frame(path) takes its limits from the environment at each call.
+  const auto error_with_env = [&](const char* value) {
+    ::setenv("CBOSTM_READ_MAX_POINTS", value, 1);
+    try {
+      (void)read_frame(t / "three.pcd");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(read)");
+  };
+  EXPECT_HAS(error_with_env("2"), "POINTS: 3 points is more than the limit of 2 points");
+  EXPECT_HAS(error_with_env("lots"), "environment CBOSTM_READ_MAX_POINTS: 'lots' is not a positive integer");
   ::unsetenv("CBOSTM_READ_MAX_POINTS");
   EXPECT_EQ(read_frame(t / "three.pcd").size(), 3u);
   // Header limits: lines and bytes.
