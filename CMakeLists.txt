@@ -16,6 +16,7 @@ option(CBOSTM_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(CBOSTM_WARNINGS_AS_ERRORS "Treat warnings in our code as errors" OFF)
 set(CBOSTM_SANITIZE "" CACHE STRING
     "Sanitizers for every target built here, as for -fsanitize= (e.g. address,undefined); empty = none")
+option(CBOSTM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; ASan + UBSan)" OFF)
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

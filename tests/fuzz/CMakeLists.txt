@@ -1,0 +1,64 @@
+# Fuzzing the readers of untrusted files (docs/fuzzing.md).
+#
+# Always: replay_corpus, a small driver that feeds every file of the seed and regression corpora
+# through the readers, registered as the CTest test fuzz_corpus_replay (no clang needed).
+# With -DCBOSTM_FUZZ=ON and clang: the libFuzzer targets, built with ASan, UBSan and coverage
+# instrumentation (tools/fuzz.sh builds and runs them): fuzz_pcd and fuzz_ply over the frame
+# reader sources, fuzz_site, fuzz_template and fuzz_predictions over those readers' sources.
+set(CBOSTM_FUZZ_FRAME_TARGETS pcd ply)
+set(CBOSTM_FUZZ_FILE_TARGETS site template predictions)
+set(CBOSTM_FUZZ_TARGETS ${CBOSTM_FUZZ_FRAME_TARGETS} ${CBOSTM_FUZZ_FILE_TARGETS})
+
+add_executable(replay_corpus replay_corpus.cpp fuzz_input.cpp fuzz_file_input.cpp)
+target_link_libraries(replay_corpus PRIVATE cbostm::cbostm)
+cbostm_target_options(replay_corpus)
+set(replay_dirs)
+foreach(t ${CBOSTM_FUZZ_TARGETS})
+  list(APPEND replay_dirs ${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
+endforeach()
+add_test(NAME fuzz_corpus_replay COMMAND replay_corpus ${replay_dirs})
+
+if(CBOSTM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CBOSTM_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14")
+  endif()
+  set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  # The readers' sources, instrumented; the rest of the library is not needed to read a frame.
+  file(GLOB reader_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
+  list(FILTER reader_sources EXCLUDE REGEX "pcd_write\\.cpp$")
+  list(APPEND reader_sources ${PROJECT_SOURCE_DIR}/src/core/error.cpp)
+  add_library(cbostm_readers_fuzz STATIC ${reader_sources})
+  target_include_directories(cbostm_readers_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+  target_compile_features(cbostm_readers_fuzz PUBLIC cxx_std_20)
+  target_compile_options(cbostm_readers_fuzz PUBLIC ${sanitize} PRIVATE -fsanitize=fuzzer-no-link)
+  target_link_options(cbostm_readers_fuzz PUBLIC -fsanitize=address,undefined)
+  target_link_libraries(cbostm_readers_fuzz PUBLIC Eigen3::Eigen fmt::fmt)
+  cbostm_target_options(cbostm_readers_fuzz)
+  cbostm_link_pcl(cbostm_readers_fuzz)
+  # The site, template and predictions readers with what they call, instrumented the same way.
+  set(file_reader_sources match/site.cpp match/yaml_util.cpp match/template_store.cpp core/rotation.cpp
+      core/area.cpp core/hinge.cpp core/occupancy.cpp core/frame_view.cpp core/error.cpp util/atomic_file.cpp
+      eval/predictions_csv.cpp)
+  list(TRANSFORM file_reader_sources PREPEND ${PROJECT_SOURCE_DIR}/src/)
+  add_library(cbostm_file_readers_fuzz STATIC ${file_reader_sources})
+  target_include_directories(cbostm_file_readers_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+  target_compile_features(cbostm_file_readers_fuzz PUBLIC cxx_std_20)
+  target_compile_options(cbostm_file_readers_fuzz PUBLIC ${sanitize} PRIVATE -fsanitize=fuzzer-no-link)
+  target_link_options(cbostm_file_readers_fuzz PUBLIC -fsanitize=address,undefined)
+  target_link_libraries(cbostm_file_readers_fuzz PUBLIC Eigen3::Eigen fmt::fmt yaml-cpp)
+  cbostm_target_options(cbostm_file_readers_fuzz)
+  foreach(t ${CBOSTM_FUZZ_TARGETS})
+    if(t IN_LIST CBOSTM_FUZZ_FRAME_TARGETS)
+      add_executable(fuzz_${t} fuzz_reader.cpp fuzz_input.cpp)
+      target_compile_definitions(fuzz_${t} PRIVATE CBOSTM_FUZZ_FORMAT="${t}" CBOSTM_FUZZ_FRAME=1)
+      target_link_libraries(fuzz_${t} PRIVATE cbostm_readers_fuzz)
+    else()
+      add_executable(fuzz_${t} fuzz_reader.cpp fuzz_file_input.cpp)
+      target_compile_definitions(fuzz_${t} PRIVATE CBOSTM_FUZZ_FORMAT="${t}" CBOSTM_FUZZ_FRAME=0)
+      target_link_libraries(fuzz_${t} PRIVATE cbostm_file_readers_fuzz)
+    endif()
+    target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    cbostm_target_options(fuzz_${t})
+  endforeach()
+endif()
