@@ -33,7 +33,8 @@ enum class PoseStatus {
   no_reference,  // none of the object's templates keeps a reference: poses were never asked for
   not_tried,     // rejected match, or no reference of a state like the winner's (pose_reason says which)
   found,
-  not_found,     // the estimator found none it trusts (pose_reason says why)
+  not_found,     // the estimator found none it trusts, the reference cannot be read or was refused, or a
+                 // hinged object has no reference of its closed leaf (pose_reason says which)
 };
 [[nodiscard]] const char* to_string(PoseStatus s);
 
@@ -51,13 +52,9 @@ struct ObjectInspection {
   std::optional<Eigen::Isometry3d> reference_W_T_O;
 
   [[nodiscard]] const std::string& object_id() const { return match.object_id; }
-  // A pose was to be had and is missing: the estimator found none it trusts, or a hinged object
-  // lacks the reference of its closed leaf. What cboscan logs as "no pose" (a rejected match, or an
-  // object in a state without a reference, is no news).
-  [[nodiscard]] bool pose_missing() const {
-    return pose_status == PoseStatus::not_found || (pose_status == PoseStatus::not_tried && !match.rejected &&
-                                                    pose_reason.find("closed leaf") != std::string::npos);
-  }
+  // A pose was to be had and is missing (PoseStatus::not_found): what cboscan logs as "no pose". A
+  // rejected match, or an object in a state without a reference, is no news.
+  [[nodiscard]] bool pose_missing() const { return pose_status == PoseStatus::not_found; }
 };
 
 struct FrameInspection {

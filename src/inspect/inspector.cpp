@@ -88,10 +88,13 @@ void attach_pose(ObjectInspection& r, const ObjectSpec& object, const ObjectMatc
     return;
   }
   const Template* chosen = ObjectPoser::choose_reference(object, r.match.best_match, templates);
+  if (!chosen && object.hinge) {  // every opening is measured from the closed leaf: it is missing
+    r.pose_status = PoseStatus::not_found;
+    r.pose_reason = fmt::format("no reference of '{}' (the closed leaf) recorded", object.labels.front());
+    return;
+  }
   if (!chosen) {
-    r.pose_reason = object.hinge
-                        ? fmt::format("no reference of '{}' (the closed leaf) recorded", object.labels.front())
-                        : fmt::format("no reference of a '{}' state recorded", object.state_of(r.match.best_match));
+    r.pose_reason = fmt::format("no reference of a '{}' state recorded", object.state_of(r.match.best_match));
     return;
   }
   if (const auto bad = refused.find(chosen->reference); bad != refused.end()) {
