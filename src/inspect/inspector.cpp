@@ -133,17 +133,17 @@ FrameInspection Inspector::inspect(const FrameView& frame, const Eigen::Isometry
   const Site& site = *s_->site;
   const SiteClassifier& classifier = *s_->classifier;
   FrameInspection out;
-  const std::string where = s_->store ? s_->store->dir().string() : std::string("the templates given");
+  const auto where = [&] { return s_->store ? s_->store->dir().string() : std::string("the templates given"); };
   if (options.object) {
     const ObjectSpec& only = site.object(*options.object);  // throws for an id the site does not know
     if (!classifier.matcher(only.id)) {
       out.status = FrameInspection::Status::no_templates;
-      out.message = fmt::format("{}: no templates of object '{}'", where, only.id);
+      out.message = fmt::format("{}: no templates of object '{}'", where(), only.id);
       return out;
     }
   } else if (classifier.template_count() == 0) {
     out.status = FrameInspection::Status::no_templates;
-    out.message = fmt::format("{}: no templates of any object of {}", where, site.path.string());
+    out.message = fmt::format("{}: no templates of any object of {}", where(), site.path.string());
     return out;
   }
   const std::vector<Classification> found = classifier.classify(frame, W_T_S, options.object);

@@ -45,6 +45,7 @@ PatrolRunner::PatrolRunner(const Site& site, TemplateStore& store, SemanticMap& 
       inspector_(site, store) {
   map_.transaction([&] { map_.sync_objects(site_); });
   restore_tracks();
+  load_references();
 }
 
 void PatrolRunner::restore_tracks() {
@@ -56,7 +57,9 @@ void PatrolRunner::restore_tracks() {
 }
 
 bool PatrolRunner::refresh_templates() {
-  return inspector_.refresh();  // recomputes the `auto` thresholds from the new templates
+  if (!inspector_.refresh()) return false;  // recomputes the `auto` thresholds from the new templates
+  load_references();
+  return true;
 }
 
 void PatrolRunner::load_references() {
@@ -152,7 +155,6 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
     return skip(info.path, info.stamp, fmt::format("{}: cannot be read: {}", info.path.string(), e.what()));
   }
 
-  load_references();
   FrameInspection seen_now;
   try {
     seen_now = inspector_.inspect(frame, W_T_S);

@@ -66,8 +66,8 @@ class PatrolRunner {
 
  private:
   void restore_tracks();  // the detector as the map has it (at start, and after a failed commit)
-  // Reads the reference clouds of the templates (each once per process and file version) ahead
-  // of the frames, the attempt counted in the map; one the process died on kMaxAttempts times, or
+  // Reads the reference clouds of the templates (each once per process and file version) when the
+  // templates are loaded, not per frame, the attempt counted in the map; one the process died on kMaxAttempts times, or
   // that cannot be read, is refused for the inspector's poses.
   void load_references();
   const Site& site_;
