@@ -20,6 +20,11 @@ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPI
   -DCBOSTM_FUZZ=ON -DCBOSTM_BUILD_BENCHMARKS=OFF >/dev/null
 for t in "${targets[@]}"; do cmake --build "$build" -j2 --target "fuzz_$t"; done
 
+# A 16 MB quarantine instead of ASan's 256 MB: a use after free within one input is still caught
+# (an input allocates far less), and the fuzzer runs about a third faster on this machine, where
+# touching fresh pages is dear (measured: docs/fuzzing.md). Set ASAN_OPTIONS to override.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-quarantine_size_mb=16}"
+
 for t in "${targets[@]}"; do
   mkdir -p "$build/corpus/$t" "$build/artifacts/$t"
   echo "== fuzz_$t: up to $runs executions or $seconds s"
