@@ -27,6 +27,9 @@ find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(SQLite3 REQUIRED)
+# Depth images (16-bit PNG and TIFF); private to the io component.
+find_package(PNG REQUIRED)
+find_package(TIFF 4.5 REQUIRED)  # 4.5: TIFFOpenOptions, per-handle error handlers
 # Only the I/O, synthetic-frame writer and baselines touch PCL; its headers never reach ours.
 # VTK is only an optional part of pcl_io that we never call, and Debian's VTK config fails without
 # MPI's CMake targets; keep it out of the configure step (libpcl_io.so still links it itself).

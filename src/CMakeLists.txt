@@ -1,6 +1,6 @@
 # cbostm is built as components, one library each, so that a robot links what it uses:
 #   core     frame, frame view, area, grid, occupancy, signature, rotations    Eigen only
-#   io       reading and writing frames                                       PCL private
+#   io       reading and writing frames, depth images          PCL, libpng, libtiff private
 #   match    site file, template store, classifier, rejection, recording      yaml-cpp private
 #   pose     pose estimator, references, the object's pose and opening
 #   inspect  the one-frame API: frame + sensor pose in, every object's answer out
@@ -8,7 +8,7 @@
 #   eval     metrics, reports, the evaluation protocol
 #   synth    the simulator                                                    zlib private
 #   peers    ESF + nearest neighbour, PointNet                                PCL features, libtorch private
-# Dependencies point one way: core <- io, match <- pose <- inspect <- map, eval <- peers.
+# Dependencies point one way: core <- io <- match <- pose <- inspect <- map, eval <- peers.
 # cbostm::cbostm is all of them. Public headers need Eigen and the standard library only.
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/include/cbostm/version.hpp @ONLY)
 

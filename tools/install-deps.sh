@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libeigen3-dev libpcl-dev libyaml-cpp-dev libcli11-dev libfmt-dev libsqlite3-dev zlib1g-dev
+  libpng-dev libtiff-dev  # depth images (docs/file-formats.md)
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-yaml  # the 100-hour run's scripts (tests/map/long_run, docs/patrol.md)
 )

@@ -2,9 +2,11 @@
 // extension. Every failure leaves as cbostm::Error naming the file (escaped, so that a newline or
 // stray bytes in the name cannot break the one-line message).
 #include <cbostm/core/error.hpp>
+#include <cbostm/io/depth_image.hpp>
 #include <cbostm/io/frame_io.hpp>
 
 #include "io/input_bytes.hpp"
+#include "io/input_file.hpp"
 #include "io/message_text.hpp"
 #include "io/readers.hpp"
 
@@ -14,7 +16,6 @@
 #include <cctype>
 #include <new>
 #include <string>
-#include <system_error>
 
 namespace cbostm {
 namespace {
@@ -26,6 +27,10 @@ Format format_of(const std::filesystem::path& path, const std::string& name) {
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext == ".pcd") return Format::pcd;
   if (ext == ".ply") return Format::ply;
+  if (is_depth_image_path(path)) {
+    throw Error(fmt::format("{}: a depth image needs pinhole intrinsics to become a frame (read_depth_frame; "
+                            "cboscan --intrinsics FILE)", name));
+  }
   throw Error(fmt::format("{}: unknown extension {} (expected .pcd or .ply)", name,
                           io::quote_value(path.extension().string())));
 }
@@ -49,18 +54,9 @@ Frame read_frame(const std::filesystem::path& path) { return read_frame(path, Re
 
 Frame read_frame(const std::filesystem::path& path, const ReadLimits& limits) {
   const std::string name = io::display_name(path.string());
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (status.type() == std::filesystem::file_type::not_found) throw Error(fmt::format("{}: no such file", name));
-  if (ec) throw Error(fmt::format("{}: cannot read: {}", name, ec.message()));
-  if (std::filesystem::is_directory(status)) {
-    throw Error(fmt::format("{}: is a directory, not a .pcd or .ply file", name));
-  }
-  if (!std::filesystem::is_regular_file(status)) throw Error(fmt::format("{}: not a regular file", name));
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) throw Error(fmt::format("{}: cannot read: {}", name, ec.message()));
+  const std::uintmax_t size = io::readable_file_size(path, name, "a .pcd or .ply file");
   const Format format = format_of(path, name);
-  if (size == 0) throw Error(fmt::format("{}: empty file (0 bytes)", name));
+  io::require_not_empty(size, name);
   io::InputBytes in(path, size, name);
   return read_input(in, format, path.string(), limits);
 }

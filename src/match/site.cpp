@@ -3,6 +3,7 @@
 #include <cbostm/core/error.hpp>
 #include <cbostm/core/rotation.hpp>
 
+#include "match/intrinsics_yaml.hpp"
 #include "match/yaml_util.hpp"
 
 #include <fmt/core.h>
@@ -30,13 +31,32 @@ void check_name(const yaml::Reader& r, const YAML::Node& at, std::string_view ke
            fmt::format("'{}' is not a valid name (use 1-64 letters, digits, '_', '-', '.')", yaml::excerpt(name)));
 }
 
+// The sensor's intrinsics: a map {width, height, fx, fy, cx, cy}, or the name of an intrinsics
+// file (relative to the site file).
+PinholeIntrinsics parse_intrinsics(const yaml::Reader& r, const YAML::Node& node) {
+  if (node.IsScalar()) {
+    std::filesystem::path file = node.Scalar();
+    if (file.is_relative()) file = r.file().parent_path() / file;
+    const DepthCamera camera = read_camera_intrinsics(file);
+    return camera.K;
+  }
+  r.expect_map(node, "intrinsics", {"width", "height", "fx", "fy", "cx", "cy"});
+  return yaml::pinhole_from_map(r, node);
+}
+
 RobotSpec parse_robot(const yaml::Reader& r, const std::string& name, const YAML::Node& node) {
   r.expect_map(node, "robot " + name, {"sensor"});
   const YAML::Node sensor = r.required(node, "sensor");
-  r.expect_map(sensor, "sensor", {"xyz", "rpy"});
+  r.expect_map(sensor, "sensor", {"xyz", "rpy", "intrinsics", "depth_scale"});
   RobotSpec robot;
   robot.name = name;
   robot.R_T_S = pose_from_xyz_rpy_deg(r.vec3(sensor, "xyz"), r.vec3(sensor, "rpy"));
+  if (const YAML::Node k = sensor["intrinsics"]; k.IsDefined() && !k.IsNull()) robot.intrinsics = parse_intrinsics(r, k);
+  if (const YAML::Node s = sensor["depth_scale"]; s.IsDefined() && !s.IsNull()) {
+    const double scale = r.as_number(s, "depth_scale");
+    if (!(scale > 0)) r.fail(s, "depth_scale", "must be > 0 (metres per unit of the depth image)");
+    robot.depth_scale = scale;
+  }
   return robot;
 }
 

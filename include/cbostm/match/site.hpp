@@ -2,6 +2,7 @@
 // The site file: which robots patrol, and which objects they inspect. Schema in docs/site-file.md.
 #include <cbostm/core/area.hpp>
 #include <cbostm/core/hinge.hpp>
+#include <cbostm/io/depth_image.hpp>
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -53,6 +54,9 @@ struct RejectRule {
 struct RobotSpec {
   std::string name;
   Eigen::Isometry3d R_T_S = Eigen::Isometry3d::Identity();  // sensor pose on the robot base
+  // For depth images taken by this robot's sensor (site keys sensor.intrinsics, sensor.depth_scale).
+  std::optional<PinholeIntrinsics> intrinsics;
+  std::optional<double> depth_scale;  // metres per unit
 };
 
 // A local time window "HH:MM-HH:MM", minutes since midnight; may cross midnight (start > end).
