@@ -12,16 +12,18 @@
 namespace cbostm {
 namespace {
 
-std::uint16_t u16_at(const DepthImage& image, std::size_t row, std::size_t col) {
+// Pixel (row, col); `flipped` reads it in the byte order opposite to the one the image declares.
+std::uint16_t u16_at(const DepthImage& image, std::size_t row, std::size_t col, bool flipped) {
   std::uint16_t v = 0;
   std::memcpy(&v, image.data.data() + row * image.row_step + 2 * col, 2);
-  if (image.big_endian != (std::endian::native == std::endian::big)) v = static_cast<std::uint16_t>((v >> 8) | (v << 8));
+  const bool big = image.big_endian != flipped;
+  if (big != (std::endian::native == std::endian::big)) v = static_cast<std::uint16_t>((v >> 8) | (v << 8));
   return v;
 }
 
 // A same-sized image of host-order pixels of `pixel`, each f(stored value).
 template <typename T, typename F>
-DepthImage mapped(const DepthImage& in, DepthPixel pixel, F f) {
+DepthImage mapped(const DepthImage& in, DepthPixel pixel, bool flipped, F f) {
   DepthImage out;
   out.width = in.width;
   out.height = in.height;
@@ -31,7 +33,7 @@ DepthImage mapped(const DepthImage& in, DepthPixel pixel, F f) {
   out.data.resize(out.row_step * in.height);
   for (std::size_t r = 0; r < in.height; ++r) {
     for (std::size_t c = 0; c < in.width; ++c) {
-      const T v = f(u16_at(in, r, c));
+      const T v = f(u16_at(in, r, c, flipped));
       std::memcpy(out.data.data() + r * out.row_step + c * sizeof(T), &v, sizeof(T));
     }
   }
@@ -56,12 +58,13 @@ DepthImage apply_depth_convention(DepthImage image, DepthConvention convention) 
   }
   if (convention == DepthConvention::sun) {
     // SUN RGB-D's toolbox: depth = bitor(bitshift(v, -3), bitshift(v, 16 - 3)), in millimetres.
-    return mapped<std::uint16_t>(image, DepthPixel::u16,
+    return mapped<std::uint16_t>(image, DepthPixel::u16, false,
                                  [](std::uint16_t v) { return static_cast<std::uint16_t>((v >> 3) | (v << 13)); });
   }
-  // NYU Depth v2's toolbox (depth_rel2depth_abs): metres = 351.3 / (1092.5 - v); 2047 and anything
-  // past the pole is no return.
-  return mapped<float>(image, DepthPixel::f32, [](std::uint16_t v) {
+  // NYU Depth v2's raw PGMs hold Kinect disparity little-endian, against the Netpbm spec (the NYU
+  // toolbox swaps the bytes after imread); then metres = 351.3 / (1092.5 - v) (depth_rel2depth_abs).
+  // 2047, the Kinect's no return, and anything past the pole give 0: no return.
+  return mapped<float>(image, DepthPixel::f32, true, [](std::uint16_t v) {
     const double metres = 351.3 / (1092.5 - v);
     return v == 0 || metres <= 0 ? 0.0f : static_cast<float>(metres);
   });

@@ -17,7 +17,8 @@ enum class DepthConvention {
   linear,  // metres = value * depth_scale (default scale 0.001: ROS 16UC1 millimetres; float: metres)
   tum,     // linear, default scale 1/5000 (TUM RGB-D)
   sun,     // SUN RGB-D: the 16 bits rotated, millimetres = (v >> 3) | (v << 13)
-  nyu,     // NYU Depth v2 raw: Kinect disparity, metres = 351.3 / (1092.5 - v); no depth scale
+  nyu,     // NYU Depth v2 raw PGM: Kinect disparity stored little-endian (against the Netpbm spec),
+           // metres = 351.3 / (1092.5 - v); no depth scale
 };
 
 // "linear", "tum", "sun", "nyu"; throws cbostm::Error listing them for anything else.
@@ -37,7 +38,7 @@ struct DepthReading {
                                                 const DepthReading& reading, const ReadLimits& limits = {});
 
 // The pixels of `image` turned into linear depth per the convention (sun: rotated back, u16 in
-// host order; nyu: f32 metres); linear and tum images are returned as they are.
+// host order; nyu: bytes swapped, disparity to f32 metres); linear and tum images are returned as they are.
 [[nodiscard]] DepthImage apply_depth_convention(DepthImage image, DepthConvention convention);
 
 }  // namespace cbostm
