@@ -21,6 +21,7 @@ struct ClassifyOptions {
   std::string object;
   bool json = false;
   SensorPoseOptions pose;
+  DepthImageOptions depth;
 };
 
 void print_text(const std::string& file, const cbostm::ObjectInspection& o) {
@@ -50,7 +51,7 @@ void run(const ClassifyOptions& o) {
   if (inspector.template_count() == 0)
     throw cbostm::Error(fmt::format("{}: no templates; record some with `cboscan record`", store.dir().string()));
   for (const auto& path : expand_frame_paths(o.files)) {
-    const cbostm::Frame frame = cbostm::read_frame(path);
+    const cbostm::Frame frame = o.depth.read(path, site, o.pose.robot);
     const cbostm::FrameInspection r = inspector.inspect(frame, o.pose.W_T_S(site, frame), options);
     if (!r.ok()) {
       if (r.status == cbostm::FrameInspection::Status::no_templates) throw cbostm::Error(r.message);
@@ -72,12 +73,13 @@ void run(const ClassifyOptions& o) {
 void add_classify_command(CLI::App& app) {
   auto opts = std::make_shared<ClassifyOptions>();
   CLI::App* cmd = app.add_subcommand("classify", "Classify the objects of the site in depth frames");
-  cmd->add_option("files", opts->files, "Frames (.pcd, .ply) or directories of frames")->required();
+  cmd->add_option("files", opts->files, "Frames (.pcd, .ply, depth images .png .tif .pgm) or directories of frames")->required();
   cmd->add_option("--site", opts->site, "Site file (YAML)")->required();
   cmd->add_option("--templates", opts->templates, "Template store directory (default: templates/ beside the site file)");
   cmd->add_option("--object", opts->object, "Classify only this object, even if the frame barely shows it");
   cmd->add_flag("--json", opts->json, "One JSON object per line and object");
   opts->pose.add_to(*cmd);
+  opts->depth.add_to(*cmd);
   cmd->callback([opts] { run(*opts); });
 }
 

@@ -29,6 +29,7 @@ struct RecordOptions {
   std::string reference_model;
   std::vector<double> reference_pose;
   SensorPoseOptions pose;
+  DepthImageOptions depth;
 };
 
 void run(const RecordOptions& o) {
@@ -50,7 +51,7 @@ void run(const RecordOptions& o) {
       : model && !model->W_T_S.isApprox(Eigen::Isometry3d::Identity()) ? model->W_T_S
                                                                        : object.area.W_T_A();
   for (const auto& path : expand_frame_paths(o.files)) {
-    const cbostm::Frame frame = cbostm::read_frame(path);
+    const cbostm::Frame frame = o.depth.read(path, site, o.pose.robot);
     const Eigen::Isometry3d W_T_S = o.pose.W_T_S(site, frame);
     recorded.push_back(cbostm::record_template(frame, W_T_S, object, o.label, o.pose.robot, now));
     if (o.reference) {
@@ -104,7 +105,7 @@ void run(const RecordOptions& o) {
 void add_record_command(CLI::App& app) {
   auto opts = std::make_shared<RecordOptions>();
   CLI::App* cmd = app.add_subcommand("record", "Record labelled templates of one object from depth frames");
-  cmd->add_option("files", opts->files, "Frames (.pcd, .ply) or directories of frames")->required();
+  cmd->add_option("files", opts->files, "Frames (.pcd, .ply, depth images .png .tif .pgm) or directories of frames")->required();
   cmd->add_option("--site", opts->site, "Site file (YAML)")->required();
   cmd->add_option("--object", opts->object, "Object id in the site file")->required();
   cmd->add_option("--label", opts->label, "What the frames show, one of the object's labels")->required();
@@ -123,6 +124,7 @@ void add_record_command(CLI::App& app) {
       ->delimiter(',')
       ->expected(6);
   opts->pose.add_to(*cmd);
+  opts->depth.add_to(*cmd);
   cmd->callback([opts] { run(*opts); });
 }
 
