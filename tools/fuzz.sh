@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets (clang, ASan + UBSan) into build-fuzz/ and runs each in turn, one
 # process at a time, for a bounded number of executions or seconds (whichever comes first).
 #
-#   tools/fuzz.sh [TARGET...]   targets: pcd ply site template predictions (default: all)
+#   tools/fuzz.sh [TARGET...]   targets: pcd ply png tiff pgm site template predictions (default: all)
 #   FUZZ_RUNS=10000000 FUZZ_SECONDS=3600 tools/fuzz.sh pcd
 #
 # New inputs go to build-fuzz/corpus/<target> (never into the tree); crashes to
@@ -14,7 +14,7 @@ build="${CBOSTM_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 runs="${FUZZ_RUNS:-1000000}"
 seconds="${FUZZ_SECONDS:-600}"
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(pcd ply site template predictions)
+[ ${#targets[@]} -eq 0 ] && targets=(pcd ply png tiff pgm site template predictions)
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="${CXX:-clang++-14}" \
   -DCBOSTM_FUZZ=ON -DCBOSTM_BUILD_BENCHMARKS=OFF >/dev/null

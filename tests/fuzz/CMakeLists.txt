@@ -3,9 +3,10 @@
 # Always: replay_corpus, a small driver that feeds every file of the seed and regression corpora
 # through the readers, registered as the CTest test fuzz_corpus_replay (no clang needed).
 # With -DCBOSTM_FUZZ=ON and clang: the libFuzzer targets, built with ASan, UBSan and coverage
-# instrumentation (tools/fuzz.sh builds and runs them): fuzz_pcd and fuzz_ply over the frame
-# reader sources, fuzz_site, fuzz_template and fuzz_predictions over those readers' sources.
-set(CBOSTM_FUZZ_FRAME_TARGETS pcd ply)
+# instrumentation (tools/fuzz.sh builds and runs them): fuzz_pcd, fuzz_ply and the depth image
+# targets fuzz_png, fuzz_tiff, fuzz_pgm over the frame reader sources (libpng and libtiff are the
+# system's, not instrumented), fuzz_site, fuzz_template and fuzz_predictions over those readers' sources.
+set(CBOSTM_FUZZ_FRAME_TARGETS pcd ply png tiff pgm)
 set(CBOSTM_FUZZ_FILE_TARGETS site template predictions)
 set(CBOSTM_FUZZ_TARGETS ${CBOSTM_FUZZ_FRAME_TARGETS} ${CBOSTM_FUZZ_FILE_TARGETS})
 
@@ -25,18 +26,18 @@ if(CBOSTM_FUZZ)
   set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
   # The readers' sources, instrumented; the rest of the library is not needed to read a frame.
   file(GLOB reader_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/*.cpp)
-  list(FILTER reader_sources EXCLUDE REGEX "pcd_write\\.cpp$")
+  list(FILTER reader_sources EXCLUDE REGEX "(pcd|png)_write\\.cpp$")
   list(APPEND reader_sources ${PROJECT_SOURCE_DIR}/src/core/error.cpp)
   add_library(cbostm_readers_fuzz STATIC ${reader_sources})
   target_include_directories(cbostm_readers_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
   target_compile_features(cbostm_readers_fuzz PUBLIC cxx_std_20)
   target_compile_options(cbostm_readers_fuzz PUBLIC ${sanitize} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(cbostm_readers_fuzz PUBLIC -fsanitize=address,undefined)
-  target_link_libraries(cbostm_readers_fuzz PUBLIC Eigen3::Eigen fmt::fmt)
+  target_link_libraries(cbostm_readers_fuzz PUBLIC Eigen3::Eigen fmt::fmt PNG::PNG TIFF::TIFF)
   cbostm_target_options(cbostm_readers_fuzz)
   cbostm_link_pcl(cbostm_readers_fuzz)
   # The site, template and predictions readers with what they call, instrumented the same way.
-  set(file_reader_sources match/site.cpp match/yaml_util.cpp match/template_store.cpp core/rotation.cpp
+  set(file_reader_sources match/site.cpp match/camera_intrinsics.cpp match/yaml_util.cpp match/template_store.cpp core/rotation.cpp
       core/area.cpp core/hinge.cpp core/occupancy.cpp core/frame_view.cpp core/error.cpp util/atomic_file.cpp
       eval/predictions_csv.cpp)
   list(TRANSFORM file_reader_sources PREPEND ${PROJECT_SOURCE_DIR}/src/)

@@ -6,7 +6,8 @@
 
 namespace cbostm::fuzz {
 
-// Reads `bytes` as a frame file of `format` ("pcd" or "ply"), in memory. Returns normally for a
+// Reads `bytes` as a frame file of `format` ("pcd" or "ply"), or as a depth image ("png", "tiff",
+// "pgm") back-projected with fixed intrinsics of the image's size, in memory. Returns normally for a
 // frame or a cbostm::Error; any other exception is a finding and is thrown on; a frame that
 // breaks Frame's invariants aborts.
 void read_frame_input(std::string_view bytes, const std::string& format);
@@ -16,6 +17,11 @@ void read_frame_input(std::string_view bytes, const std::string& format);
 // process first. Returns normally for a result or a cbostm::Error.
 void read_file_input(std::string_view bytes, const std::string& format);
 
-[[nodiscard]] inline bool is_frame_format(const std::string& format) { return format == "pcd" || format == "ply"; }
+[[nodiscard]] inline bool is_depth_format(const std::string& format) {
+  return format == "png" || format == "tiff" || format == "pgm";
+}
+[[nodiscard]] inline bool is_frame_format(const std::string& format) {
+  return format == "pcd" || format == "ply" || is_depth_format(format);
+}
 
 }  // namespace cbostm::fuzz

@@ -109,3 +109,76 @@ put("regressions/ply", "issue14_vertex_list_two_entries.ply",
 put("regressions/ply", "issue14_uchar_after_blue.ply",
     "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
     "property uchar blue\nproperty uchar quality\nend_header\n1 2 3 30 40\n4 5 6 31 41\n")
+
+
+# Depth images (issue 18): small 16-bit PNG, TIFF and PGM files with depth-like values (zeros
+# for no return), and the NYU sample's top-left corner; regressions for the refusals.
+import zlib
+
+DW, DH = 8, 6
+depth = [0 if (i * 7) % 11 == 0 else 600 + 13 * i for i in range(DW * DH)]
+
+
+def png_chunk(kind, body):
+    return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body) & 0xffffffff)
+
+
+def png16(w, h, values, bit_depth=16, colour=0, filter_byte=0):
+    rows = b"".join(bytes([filter_byte]) + b"".join(struct.pack(">H", v) for v in values[r * w:(r + 1) * w])
+                    for r in range(h))
+    return (b"\x89PNG\r\n\x1a\n" + png_chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, bit_depth, colour, 0, 0, 0)) +
+            png_chunk(b"tEXt", b"Comment\x00depth in mm") + png_chunk(b"IDAT", zlib.compress(rows, 9)) +
+            png_chunk(b"IEND", b""))
+
+
+def tiff(w, h, bits, sample_format, data, big_endian=False, compression=1):
+    e = ">" if big_endian else "<"
+    entries = [(256, 4, w), (257, 4, h), (258, 3, bits), (259, 3, compression), (262, 3, 1), (273, 4, 0),
+               (277, 3, 1), (278, 4, h), (279, 4, len(data)), (339, 3, sample_format)]
+    data_at = 8 + 2 + 12 * len(entries) + 4
+    out = (b"MM" if big_endian else b"II") + struct.pack(e + "HI", 42, 8) + struct.pack(e + "H", len(entries))
+    for tag, kind, value in entries:
+        value = data_at if tag == 273 else value
+        out += struct.pack(e + "HHI", tag, kind, 1) + (struct.pack(e + "HH", value, 0) if kind == 3 else struct.pack(e + "I", value))
+    return out + struct.pack(e + "I", 0) + data
+
+
+def packbits_literals(raw):
+    out = bytearray()
+    for i in range(0, len(raw), 128):
+        chunk = raw[i:i + 128]
+        out.append(len(chunk) - 1)
+        out += chunk
+    return bytes(out)
+
+
+put("corpus/png", "depth16.png", png16(DW, DH, depth))
+put("corpus/png", "depth16_sub_filter.png", png16(DW, DH, depth, filter_byte=1))
+put("corpus/png", "one_pixel.png", png16(1, 1, [1234]))
+le16 = b"".join(struct.pack("<H", v) for v in depth)
+be16 = b"".join(struct.pack(">H", v) for v in depth)
+put("corpus/tiff", "depth16_le.tiff", tiff(DW, DH, 16, 1, le16))
+put("corpus/tiff", "depth16_be.tiff", tiff(DW, DH, 16, 1, be16, big_endian=True))
+put("corpus/tiff", "depth16_packbits.tiff", tiff(DW, DH, 16, 1, packbits_literals(le16), compression=32773))
+put("corpus/tiff", "depth_f32.tiff", tiff(DW, DH, 32, 3, b"".join(struct.pack("<f", v / 1000.0) for v in depth)))
+put("corpus/pgm", "depth16.pgm", b"P5\n# depth in mm\n%d %d\n65535\n" % (DW, DH) + be16)
+put("corpus/pgm", "depth8.pgm", b"P5 %d %d 255\n" % (DW, DH) + bytes(v % 256 for v in depth))
+nyu = os.path.join(HERE, "../../../shared/data/external/open3d-rgbd-formats/other_formats/NYU_depth.pgm")
+if os.path.exists(nyu):  # 16 x 12 pixels from the middle of the real NYU frame (little-endian disparity)
+    with open(nyu, "rb") as f:
+        raw_nyu = f.read()[17:]
+    corner = b"".join(raw_nyu[(240 + r) * 1280 + 640:(240 + r) * 1280 + 640 + 32] for r in range(12))
+    put("corpus/pgm", "nyu_middle_16x12.pgm", b"P5 16 12 65535\n" + corner)
+
+good_png = png16(DW, DH, depth)
+huge = bytearray(good_png)
+huge[16:24] = struct.pack(">II", 100000, 100000)
+huge[29:33] = struct.pack(">I", zlib.crc32(bytes(huge[12:29])) & 0xffffffff)
+put("regressions/png", "issue18_huge_declared_size.png", bytes(huge))
+put("regressions/png", "issue18_rgb8.png", png16(DW, DH, depth, bit_depth=8, colour=2))
+put("regressions/png", "issue18_truncated.png", good_png[:len(good_png) // 2])
+put("regressions/tiff", "issue18_u8.tiff", tiff(DW, DH, 8, 1, bytes(DW * DH)))
+put("regressions/tiff", "issue18_strip_past_end.tiff", tiff(DW, DH, 16, 1, le16)[:-40])
+put("regressions/pgm", "issue18_maxval_0.pgm", b"P5 2 2 0\n" + bytes(4))
+put("regressions/pgm", "issue18_short_data.pgm", b"P5 8 6 65535\n" + bytes(20))
+put("regressions/pgm", "issue18_huge.pgm", b"P5 4000000000 4000000000 65535\n")

@@ -1,5 +1,5 @@
 // Replays corpus files through the readers: replay_corpus FORMAT DIR [DIR...] [FORMAT DIR...],
-// FORMAT one of pcd ply site template predictions.
+// FORMAT one of pcd ply png tiff pgm site template predictions.
 // Every file must give a frame or a cbostm::Error; a crash or any other exception fails the run.
 // Prints each file's name before reading it, so a crash names the file that caused it.
 #include "fuzz_input.hpp"
@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   std::size_t total = 0;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "pcd" || arg == "ply" || arg == "site" || arg == "template" || arg == "predictions") {
+    if (cbostm::fuzz::is_frame_format(arg) || arg == "site" || arg == "template" || arg == "predictions") {
       format = arg;
       continue;
     }

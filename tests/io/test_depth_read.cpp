@@ -276,3 +276,21 @@ TEST(DepthConventions, SunRotatesBackAndNyuIsDisparity) {
 
 }  // namespace
 }  // namespace cbostm::test
+
+namespace cbostm::test {
+namespace {
+
+// The fuzz seeds are valid images, so that the fuzzers start from inputs that reach the pixels.
+TEST(DepthFuzzSeeds, EverySeedReads) {
+  std::size_t read = 0;
+  for (const char* format : {"png", "tiff", "pgm"}) {
+    for (const auto& e : fs::directory_iterator(fs::path(CBOSTM_SOURCE_DIR) / "tests/fuzz/corpus" / format)) {
+      EXPECT_NO_THROW((void)read_depth_image(e.path())) << e.path();
+      ++read;
+    }
+  }
+  EXPECT_GE(read, 9u);
+}
+
+}  // namespace
+}  // namespace cbostm::test
