@@ -4,6 +4,7 @@
 
 #include <cbostm/core/error.hpp>
 #include <cbostm/core/rotation.hpp>
+#include <cbostm/io/depth_image.hpp>
 
 #include <fmt/core.h>
 
@@ -43,7 +44,7 @@ const char* to_string(StampSource s) {
 
 bool is_frame_file(const std::filesystem::path& path) {
   const auto ext = path.extension();
-  return ext == ".pcd" || ext == ".ply";
+  return ext == ".pcd" || ext == ".ply" || is_depth_image_path(path);
 }
 
 std::optional<std::filesystem::path> frame_sidecar(const std::filesystem::path& frame) {

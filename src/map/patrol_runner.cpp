@@ -1,7 +1,9 @@
 #include <cbostm/map/patrol_runner.hpp>
 
 #include <cbostm/core/error.hpp>
+#include <cbostm/io/depth_image.hpp>
 #include <cbostm/io/frame_io.hpp>
+#include <cbostm/match/load_frame.hpp>
 
 #include <fmt/core.h>
 
@@ -140,12 +142,16 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
   Frame frame;
   Eigen::Isometry3d W_T_S;
   try {
-    frame = read_frame(info.path);
+    // A depth image's camera: camera_info.yaml or camera.json beside it, else the robot's sensor entry.
+    frame = load_frame(info.path, DepthInput{}, &site_, robot);
     if (info.base_pose) {
       if (robot.empty())
         throw Error(fmt::format("{}: a base_pose but no robot: its sensor extrinsic is unknown", info.sidecar.string()));
       W_T_S = site_.sensor_pose(robot, *info.base_pose);
     } else {
+      if (is_depth_image_path(info.path))
+        throw Error(fmt::format("{}: a depth image has no VIEWPOINT: its sidecar needs robot and base_pose",
+                                info.path.string()));
       if (!robot.empty() && !site_.robots.empty()) (void)site_.robot(robot);
       W_T_S = frame.W_T_S;
     }

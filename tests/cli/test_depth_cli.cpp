@@ -177,6 +177,63 @@ TEST_F(DepthCli, ADirectoryOfDepthImagesUsesTheCameraInfoBesideThem) {
   for (const auto& [object, a] : want) EXPECT_EQ(got.at(object).label, a.label) << object;
 }
 
+// Output with the frames' directory and extension taken out, so that two runs can be compared.
+std::string without_dir(const std::string& text, const fs::path& dir, const std::string& ext) {
+  std::string out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    for (std::size_t at; (at = line.find(dir.string() + "/")) != std::string::npos;) line.erase(at, dir.string().size() + 1);
+    for (std::size_t at; (at = line.find(ext)) != std::string::npos;) line.erase(at, ext.size());
+    out += line + "\n";
+  }
+  return out;
+}
+
+TEST_F(DepthCli, PatrolOnPngsWithTheSitesIntrinsicsMapsWhatItMapsFromPcds) {
+  const cbostm::test::TempDir out;
+  const cbostm::PinholeIntrinsics K = synth_camera();
+  // The site with the camera in each robot's entry, instead of a camera_info.yaml beside the frames.
+  std::ifstream site_in(site());
+  std::stringstream site_text;
+  site_text << site_in.rdbuf();
+  std::string text = site_text.str();
+  std::ostringstream camera;
+  camera.precision(17);
+  camera << "intrinsics: { width: " << K.width << ", height: " << K.height << ", fx: " << K.fx << ", fy: " << K.fy
+         << ", cx: " << K.cx << ", cy: " << K.cy << " }, depth_scale: 0.001, ";
+  for (std::size_t at = 0; (at = text.find("sensor: { ", at)) != std::string::npos; at += 10) text.insert(at + 10, camera.str());
+  write_text(out / "site.yaml", text);
+  for (const auto& pcd : test_frames()) {
+    fs::path truth = pcd;
+    truth.replace_extension(".truth.yaml");
+    fs::create_directories(out / "pcd");
+    fs::copy_file(pcd, out / "pcd" / pcd.filename());
+    fs::copy_file(truth, out / "pcd" / truth.filename());
+    fs::create_directories(out / "png");
+    fs::copy_file(truth, out / "png" / truth.filename());
+    cbostm::write_depth_png(out / "png" / (pcd.stem().string() + ".png"), millimetre_image(cbostm::read_frame(pcd), K).view());
+  }
+  auto patrol = [&](const std::string& kind) {
+    return run_command("'" + kCboscan + "' patrol " + q(out / kind) + " --site " + q(out / "site.yaml") +
+                       " --templates " + q(templates()) + " --map " + q(out / (kind + ".sqlite")));
+  };
+  const auto from_pcd = patrol("pcd");
+  const auto from_png = patrol("png");
+  ASSERT_EQ(from_pcd.exit_code, 0) << from_pcd.err;
+  ASSERT_EQ(from_png.exit_code, 0) << from_png.err;
+  EXPECT_EQ(from_png.out, from_pcd.out);
+  EXPECT_HAS(from_png.err, "4 frames processed, 0 skipped");
+  // Every observation the maps hold, frame by frame: state, score and the rest.
+  auto history = [&](const std::string& kind) {
+    const auto r = run_command("'" + kCboscan + "' map history window_201 --map " + q(out / (kind + ".sqlite")));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return without_dir(r.out, out / kind, "." + kind);
+  };
+  const std::string png_history = history("png");
+  EXPECT_EQ(png_history, history("pcd"));
+  EXPECT_GE(std::count(png_history.begin(), png_history.end(), '\n'), 4) << png_history;
+}
+
 TEST_F(DepthCli, EachMissingOrWrongPieceIsOneMessageAndExitOne) {
   const cbostm::test::TempDir out;
   const cbostm::PinholeIntrinsics K = synth_camera();

@@ -222,8 +222,10 @@ void add_patrol_command(CLI::App& app) {
       "Frames are taken in time order. A frame's time is its sidecar's `stamp:` (NAME.truth.yaml or NAME.yaml),\n"
       "else a time in its file name (frame_20121214T142255.814212.pcd, r1_1765540800.250.pcd), else its mtime.\n"
       "Its robot is the sidecar's `robot:`, else --robot. Alerts go to stdout as JSON lines; the log to stderr.\n"
+      "A depth image needs a sidecar with robot and base_pose, and its camera: camera_info.yaml or camera.json\n"
+      "beside it, else the robot's sensor.intrinsics in the site file (docs/file-formats.md).\n"
       "A frame already in the map is skipped, so a patrol can be restarted on the same inputs (docs/patrol.md).");
-  cmd->add_option("inputs", o->inputs, "Frames (.pcd, .ply) or directories of frames");
+  cmd->add_option("inputs", o->inputs, "Frames (.pcd, .ply, depth images .png .tif .pgm) or directories of frames");
   cmd->add_option("--site", o->site, "Site file (YAML)")->required();
   cmd->add_option("--map", o->map, "Semantic map (SQLite database; created if missing)")->required();
   cmd->add_option("--templates", o->templates,

@@ -42,7 +42,7 @@ struct PatrolFrameInfo {
 // and key for a malformed one; unknown keys are allowed (truth files carry more).
 [[nodiscard]] PatrolFrameInfo read_patrol_frame_info(const std::filesystem::path& frame);
 
-// The .pcd/.ply frames of the inputs (files, or directories searched recursively), in time order
+// The frames (.pcd, .ply, depth images) of the inputs (files, or directories searched recursively), in time order
 // (stamp, then path). A frame whose sidecar cannot be read is not dropped: it comes back in
 // `refused` with the reason, for the caller to log and record.
 struct PatrolFrameList {
@@ -51,7 +51,7 @@ struct PatrolFrameList {
 };
 [[nodiscard]] PatrolFrameList list_patrol_frames(const std::vector<std::filesystem::path>& inputs);
 
-// Is `path` a frame file the patrol reads (.pcd or .ply)?
+// Is `path` a frame file the patrol reads (.pcd, .ply, or a depth image .png .tif .tiff .pgm)?
 [[nodiscard]] bool is_frame_file(const std::filesystem::path& path);
 
 }  // namespace cbostm
