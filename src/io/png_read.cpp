@@ -102,6 +102,9 @@ DepthImage read_png_depth(std::string_view bytes, const std::string& name, const
   png_set_read_fn(h.png, &ctx, on_read);
   // Ancillary chunks (text, ICC profiles) are held to the header limit; pixels are checked below.
   png_set_chunk_malloc_max(h.png, static_cast<png_alloc_size_t>(limits.max_header_bytes));
+  // libpng reports a chunk beyond that limit as a "benign" error, only a warning by default when
+  // reading: it would then allocate whatever length the chunk claims (found by fuzz_png).
+  png_set_benign_errors(h.png, 0);
   png_set_user_limits(h.png, 0x7fffffff, 0x7fffffff);
 
   Header header;

@@ -294,3 +294,23 @@ TEST(DepthFuzzSeeds, EverySeedReads) {
 
 }  // namespace
 }  // namespace cbostm::test
+
+namespace cbostm::test {
+namespace {
+
+// Found by fuzz_png: an ancillary chunk claiming ~1 GB was allocated in full (libpng's limit is a
+// "benign" error, a warning by default).
+TEST(DepthPng, RefusesAChunkLongerThanTheHeaderLimit) {
+  TempDir dir;
+  write_depth_png(dir / "r.png", ramp_image(4, 4).view());
+  std::string png = slurp(dir / "r.png");
+  // A tEXt chunk claiming 0x3c000013 bytes right after IHDR (8 + 25 bytes).
+  png.insert(33, std::string("\x3c\x00\x00\x13tEXtComment", 15));
+  spit(dir / "text.png", png);
+  const std::string m = message_of([&] { (void)read_depth_image(dir / "text.png"); });
+  EXPECT_HAS(m, "text.png: bad PNG: ");
+  EXPECT_HAS(m, "too large");  // refused on its length, before the allocation, not on reaching the end
+}
+
+}  // namespace
+}  // namespace cbostm::test
