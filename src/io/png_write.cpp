@@ -10,6 +10,7 @@
 #include <png.h>
 
 #include <cstdio>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,15 @@ void on_warning(png_structp, png_const_charp) {}
 
 void on_write(png_structp png, png_bytep data, png_size_t n) {
   auto* ctx = static_cast<WriteContext*>(png_get_io_ptr(png));
-  ctx->out->append(reinterpret_cast<const char*>(data), n);  // bad_alloc here would cross C frames; images are small
+  // No exception may cross libpng's C frames: out of memory becomes a libpng error, raised once the
+  // catch block is left (a longjmp out of a handler would skip the exception's cleanup).
+  bool appended = true;
+  try {
+    ctx->out->append(reinterpret_cast<const char*>(data), n);
+  } catch (const std::bad_alloc&) {
+    appended = false;
+  }
+  if (!appended) png_error(png, "out of memory");
 }
 
 void on_flush(png_structp) {}
