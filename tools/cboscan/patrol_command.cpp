@@ -195,7 +195,7 @@ void run(const PatrolOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!o.inputs.empty()) {
     const auto list = cbostm::list_patrol_frames({o.inputs.begin(), o.inputs.end()});
-    if (list.frames.empty() && list.refused.empty()) throw cbostm::Error("patrol: no .pcd or .ply frames in the inputs");
+    if (list.frames.empty() && list.refused.empty()) throw cbostm::Error("patrol: no .pcd, .ply or depth image frames in the inputs");
     for (const auto& [path, reason] : list.refused) loop.refused(path, reason);
     for (const auto& f : list.frames) {
       if (g_stop) break;

@@ -31,6 +31,7 @@ struct ReadLimits {
 // normals, padding). Throws cbostm::Error naming the file (and the header line where it can) for
 // a missing, truncated or malformed file, one without float x/y/z fields, or one beyond `limits`.
 // NaN/Inf points are kept as NaN so organised frames keep their shape; the crop drops them.
+// A depth image (.png, .tif, .tiff, .pgm) is refused: it needs intrinsics (depth_camera.hpp).
 [[nodiscard]] Frame read_frame(const std::filesystem::path& path);
 [[nodiscard]] Frame read_frame(const std::filesystem::path& path, const ReadLimits& limits);
 
