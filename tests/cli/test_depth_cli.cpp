@@ -177,6 +177,46 @@ TEST_F(DepthCli, ADirectoryOfDepthImagesUsesTheCameraInfoBesideThem) {
   for (const auto& [object, a] : want) EXPECT_EQ(got.at(object).label, a.label) << object;
 }
 
+// From "points:" on (the signature), of every template file in `store`, sorted.
+std::vector<std::string> signatures(const fs::path& store) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(store)) {
+    if (e.path().extension() != ".yaml") continue;
+    std::ifstream in(e.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string t = text.str();
+    const auto at = t.find("\npoints:");
+    if (at != std::string::npos) out.push_back(t.substr(at));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST_F(DepthCli, RecordFromPngsStoresThePcdsSignatures) {
+  const cbostm::test::TempDir out;
+  const cbostm::PinholeIntrinsics K = synth_camera();
+  write_text(out / "png/camera_info.yaml", camera_info_yaml(K));
+  std::size_t recorded = 0;
+  for (const auto& pcd : test_frames()) {
+    if (pcd.parent_path().filename() != "open") continue;
+    const cbostm::Frame f = cbostm::read_frame(pcd);
+    const fs::path png = out / "png" / (pcd.stem().string() + ".png");
+    cbostm::write_depth_png(png, millimetre_image(f, K).view());
+    const std::string common = "'" + kCboscan + "' record --site " + q(site()) + " --object window_201 --label open ";
+    const auto a = run_command(common + q(pcd) + " --templates " + q(out / "from_pcd"));
+    const auto b = run_command(common + q(png) + " --templates " + q(out / "from_png") + " --sensor-pose " +
+                               sensor_pose_arg(f.W_T_S));
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    ++recorded;
+  }
+  ASSERT_GE(recorded, 1U);
+  const auto want = signatures(out / "from_pcd");
+  EXPECT_EQ(want.size(), recorded);
+  EXPECT_EQ(signatures(out / "from_png"), want);
+}
+
 // Output with the frames' directory and extension taken out, so that two runs can be compared.
 std::string without_dir(const std::string& text, const fs::path& dir, const std::string& ext) {
   std::string out;
