@@ -15,11 +15,11 @@ def put(folder, name, data):
         f.write(data if isinstance(data, bytes) else data.encode())
 
 
-def lzf_literals(raw):
+def lzf_literals(raw, most=32):
     """Valid LZF made of literal runs only (control byte n-1, then n <= 32 bytes)."""
     out = bytearray()
-    for i in range(0, len(raw), 32):
-        chunk = raw[i:i + 32]
+    for i in range(0, len(raw), most):
+        chunk = raw[i:i + most]
         out.append(len(chunk) - 1)
         out += chunk
     return bytes(out)
@@ -144,12 +144,8 @@ def tiff(w, h, bits, sample_format, data, big_endian=False, compression=1):
 
 
 def packbits_literals(raw):
-    out = bytearray()
-    for i in range(0, len(raw), 128):
-        chunk = raw[i:i + 128]
-        out.append(len(chunk) - 1)
-        out += chunk
-    return bytes(out)
+    """PackBits made of literal runs only: the same layout as LZF's (count - 1, then the bytes), runs up to 128."""
+    return lzf_literals(raw, 128)
 
 
 put("corpus/png", "depth16.png", png16(DW, DH, depth))

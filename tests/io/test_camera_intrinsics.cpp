@@ -92,21 +92,18 @@ TEST(CameraIntrinsics, ReadsBopJsonWithItsDepthScale) {
 
 TEST(CameraIntrinsics, NamesFileLineAndKeyOfEachMistake) {
   TempDir dir;
-  std::string missing = kCameraInfo;
-  missing.replace(missing.find("image_height: 480\n"), 18, "");
-  spit(dir / "missing.yaml", missing);
+  // kCameraInfo with `from` replaced by `to`.
+  auto edited = [](const std::string& from, const std::string& to) {
+    std::string text = kCameraInfo;
+    return text.replace(text.find(from), from.size(), to);
+  };
+  spit(dir / "missing.yaml", edited("image_height: 480\n", ""));
   EXPECT_HAS(refusal(dir / "missing.yaml"), "missing.yaml:1: image_height: missing (required)");
-  std::string eight = kCameraInfo;
-  eight.replace(eight.find(", 0, 0, 1]"), 10, ", 0, 1]");
-  spit(dir / "eight.yaml", eight);
+  spit(dir / "eight.yaml", edited(", 0, 0, 1]", ", 0, 1]"));
   EXPECT_HAS(refusal(dir / "eight.yaml"), "eight.yaml:7: camera_matrix.data: expected 9 numbers (a 3x3 matrix), found 8");
-  std::string skew = kCameraInfo;
-  skew.replace(skew.find("570.3, 0,"), 9, "570.3, 2,");
-  spit(dir / "skew.yaml", skew);
+  spit(dir / "skew.yaml", edited("570.3, 0,", "570.3, 2,"));
   EXPECT_HAS(refusal(dir / "skew.yaml"), "camera_matrix.data: expected a pinhole camera matrix");
-  std::string rows = kCameraInfo;
-  rows.replace(rows.find("rows: 3"), 7, "rows: 2");
-  spit(dir / "rows.yaml", rows);
+  spit(dir / "rows.yaml", edited("rows: 3", "rows: 2"));
   EXPECT_HAS(refusal(dir / "rows.yaml"), "camera_matrix: expected rows: 3 and cols: 3");
   spit(dir / "word.yaml", std::string(kCameraInfo).replace(0, 16, "image_width: wide"));
   EXPECT_HAS(refusal(dir / "word.yaml"), "word.yaml:1: image_width: expected a whole number, found 'wide'");

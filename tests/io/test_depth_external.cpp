@@ -91,39 +91,39 @@ TEST(DepthExternal, GrabberOracleRefusesHalfPixelCentre) {
   EXPECT_GT(worst, 1e-3);
 }
 
-TEST(DepthExternal, TumPngIsFiveThousandthsOfAMetre) {
-  REQUIRE_EXTERNAL(ext);
+// The depth range of an Open3D sample image read with the PrimeSense intrinsics and `convention`.
+DepthRange open3d_sample(const fs::path& ext, const std::string& file, DepthConvention convention) {
   const fs::path dir = ext / "open3d-rgbd-formats/other_formats";
   DepthReading r;
   r.K = read_camera_intrinsics(dir / "camera_primesense.json").K;
-  r.convention = DepthConvention::tum;
-  const DepthRange tum = range_of(read_depth_frame(dir / "TUM_depth.png", r));
-  EXPECT_GT(tum.finite, 200'000u);
-  EXPECT_GT(tum.min_z, 0.3f);
-  EXPECT_LT(tum.max_z, 10.0f);
-  EXPECT_GT(tum.median_z, 0.5f);
-  EXPECT_LT(tum.median_z, 5.0f);
+  r.convention = convention;
+  return range_of(read_depth_frame(dir / file, r));
+}
+
+// A room seen by a Kinect-class camera.
+void expect_room(const DepthRange& r, std::size_t min_finite, float near, float median_lo, float median_hi) {
+  EXPECT_GT(r.finite, min_finite);
+  EXPECT_GT(r.min_z, near);
+  EXPECT_LT(r.max_z, 10.0f);
+  EXPECT_GT(r.median_z, median_lo);
+  EXPECT_LT(r.median_z, median_hi);
+}
+
+TEST(DepthExternal, TumPngIsFiveThousandthsOfAMetre) {
+  REQUIRE_EXTERNAL(ext);
+  const DepthRange tum = open3d_sample(ext, "TUM_depth.png", DepthConvention::tum);
+  expect_room(tum, 200'000u, 0.3f, 0.5f, 5.0f);
   // Read as millimetres instead, the same room would be five times deeper.
-  r.convention = DepthConvention::linear;
-  const DepthRange mm = range_of(read_depth_frame(dir / "TUM_depth.png", r));
+  const DepthRange mm = open3d_sample(ext, "TUM_depth.png", DepthConvention::linear);
   EXPECT_NEAR(mm.median_z / tum.median_z, 5.0, 1e-3);
 }
 
 TEST(DepthExternal, SunPngIsBitRotatedMillimetres) {
   REQUIRE_EXTERNAL(ext);
-  const fs::path dir = ext / "open3d-rgbd-formats/other_formats";
-  DepthReading r;
-  r.K = read_camera_intrinsics(dir / "camera_primesense.json").K;
-  r.convention = DepthConvention::sun;
-  const DepthRange sun = range_of(read_depth_frame(dir / "SUN_depth.png", r));
-  EXPECT_GT(sun.finite, 100'000u);
-  EXPECT_GT(sun.min_z, 0.2f);
-  EXPECT_LT(sun.max_z, 10.0f);
-  EXPECT_GT(sun.median_z, 0.5f);
-  EXPECT_LT(sun.median_z, 6.0f);
+  const DepthRange sun = open3d_sample(ext, "SUN_depth.png", DepthConvention::sun);
+  expect_room(sun, 100'000u, 0.2f, 0.5f, 6.0f);
   // The raw values, read as millimetres, put the room 8 times too far away.
-  r.convention = DepthConvention::linear;
-  const DepthRange raw = range_of(read_depth_frame(dir / "SUN_depth.png", r));
+  const DepthRange raw = open3d_sample(ext, "SUN_depth.png", DepthConvention::linear);
   EXPECT_GT(raw.median_z, 4 * sun.median_z);
 }
 
@@ -138,15 +138,7 @@ TEST(DepthExternal, NyuPgmIsLittleEndianKinectDisparity) {
   // NYU files break the Netpbm rule (big-endian), which the nyu convention undoes.
   EXPECT_EQ(image.data[0], 0xff);
   EXPECT_EQ(image.data[1], 0x07);
-  DepthReading r;
-  r.K = read_camera_intrinsics(dir / "camera_primesense.json").K;
-  r.convention = DepthConvention::nyu;
-  const DepthRange nyu = range_of(read_depth_frame(dir / "NYU_depth.pgm", r));
-  EXPECT_GT(nyu.finite, 200'000u);
-  EXPECT_GT(nyu.min_z, 0.3f);
-  EXPECT_LT(nyu.max_z, 12.0f);
-  EXPECT_GT(nyu.median_z, 0.7f);
-  EXPECT_LT(nyu.median_z, 6.0f);
+  expect_room(open3d_sample(ext, "NYU_depth.pgm", DepthConvention::nyu), 200'000u, 0.3f, 0.7f, 6.0f);
 }
 
 TEST(DepthExternal, YcbvPngIsTenthsOfAMillimetre) {

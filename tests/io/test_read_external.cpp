@@ -239,15 +239,18 @@ TEST(ReadExternal, PlyFilesAgainstTheirOwnBytes) {
 
 TEST(ReadExternal, NonCloudFilesAreRefusedByExtension) {
   REQUIRE_EXTERNAL(root);
-  for (const char* name : {"ycbv-frame629/depth_000629.png", "jsk-watercan-bag/watercan.bag",
-                           "pcl-test-kinect/bun0_to_bun4_gt.txt"}) {
+  // A depth image is refused too, saying what it lacks (read_depth_frame reads it).
+  for (const auto& [name, why] : std::vector<std::pair<std::string, std::string>>{
+           {"ycbv-frame629/depth_000629.png", "a depth image needs pinhole intrinsics"},
+           {"jsk-watercan-bag/watercan.bag", "unknown extension"},
+           {"pcl-test-kinect/bun0_to_bun4_gt.txt", "unknown extension"}}) {
     const fs::path p = root / name;
     try {
       (void)read_frame(p);
       ADD_FAILURE() << p << " was read";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("unknown extension"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
     }
   }
 }
