@@ -3,6 +3,7 @@
 #include <map>
 
 #include <cbostm/core/error.hpp>
+#include <cbostm/io/depth_image.hpp>
 #include <cbostm/match/site.hpp>
 
 #include <fmt/core.h>
@@ -31,7 +32,8 @@ std::vector<LabelledFrame> list_split(const std::filesystem::path& dataset, cons
                                 site.path.string()));
       for (const auto& f : fs::directory_iterator(label_dir.path())) {
         const auto ext = f.path().extension();
-        if (f.is_regular_file() && (ext == ".pcd" || ext == ".ply")) out.push_back({f.path(), object_id, label});
+        if (f.is_regular_file() && (ext == ".pcd" || ext == ".ply" || is_depth_image_path(f.path())))
+          out.push_back({f.path(), object_id, label});
       }
     }
   }

@@ -4,7 +4,9 @@
 #include <cbostm/eval/dataset.hpp>
 #include <cbostm/eval/pose_truth.hpp>
 #include <cbostm/inspector.hpp>
+#include <cbostm/io/depth_image.hpp>
 #include <cbostm/io/frame_io.hpp>
+#include <cbostm/match/load_frame.hpp>
 #include <cbostm/match/recorder.hpp>
 
 #include "util/atomic_file.hpp"
@@ -46,6 +48,30 @@ class ProgressGuard {
   std::mutex mutex_;
 };
 
+// A dataset's frame and the sensor pose it is seen from: a PCD's or PLY's VIEWPOINT; for a depth
+// image, which carries no pose, the truth sidecar's robot and base_pose with that robot's mount
+// (as the patrol takes a sidecar's), and its camera as load_frame finds it.
+struct DatasetFrame {
+  Frame frame;
+  Eigen::Isometry3d W_T_S = Eigen::Isometry3d::Identity();
+};
+
+DatasetFrame load_dataset_frame(const std::filesystem::path& file, const Site& site) {
+  if (!is_depth_image_path(file)) {
+    DatasetFrame f{read_frame(file)};
+    f.W_T_S = f.frame.W_T_S;
+    return f;
+  }
+  const auto sidecar = truth_sidecar_of(file);
+  const PoseTruth truth = read_pose_truth(sidecar);
+  if (truth.robot.empty() || !truth.W_T_R)
+    throw Error(fmt::format("{}: a depth image carries no sensor pose: its sidecar {} needs robot: and base_pose:",
+                            file.string(), sidecar.filename().string()));
+  DatasetFrame f{load_frame(file, DepthInput{}, &site, truth.robot)};
+  f.W_T_S = site.sensor_pose(truth.robot, *truth.W_T_R);
+  return f;
+}
+
 std::vector<Template> record_train_split(const std::filesystem::path& dataset, const Site& site,
                                          const EvaluationOptions& options, unsigned jobs) {
   const auto train = list_split(dataset, "train", site);
@@ -53,8 +79,8 @@ std::vector<Template> record_train_split(const std::filesystem::path& dataset, c
   std::vector<Template> templates(train.size());
   ProgressGuard progress(options.progress, "recording", train.size());
   util::parallel_for(train.size(), jobs, [&](std::size_t i) {
-    const Frame frame = read_frame(train[i].file);
-    templates[i] = record_template(frame, frame.W_T_S, site.object(train[i].object_id), train[i].label, "",
+    const DatasetFrame f = load_dataset_frame(train[i].file, site);
+    templates[i] = record_template(f.frame, f.W_T_S, site.object(train[i].object_id), train[i].label, "",
                                    options.recorded_at);
     templates[i].source = relative_to(train[i].file, dataset);
     progress.item(templates[i].source);
@@ -100,7 +126,7 @@ Evaluation evaluate_dataset(const std::filesystem::path& dataset, const Evaluati
     ProgressGuard progress(options.progress, "classifying", test.size());
     util::parallel_for(test.size(), jobs, [&](std::size_t i) {
       const ObjectSpec& obj = site.object(test[i].object_id);
-      const Frame frame = read_frame(test[i].file);
+      const DatasetFrame f = load_dataset_frame(test[i].file, site);
       // Poses are scored where the truth has one (or an angle); with --sensor-truth they are fitted
       // from the true sensor pose.
       const auto& mine = inspector.classifier().matcher(obj.id)->templates();
@@ -109,7 +135,7 @@ Evaluation evaluate_dataset(const std::filesystem::path& dataset, const Evaluati
       InspectOptions how;
       how.object = obj.id;
       if (options.sensor_truth && truth.W_T_S) how.pose_W_T_S = *truth.W_T_S;
-      const FrameInspection r = inspector.inspect(frame, frame.W_T_S, how);
+      const FrameInspection r = inspector.inspect(f.frame, f.W_T_S, how);
       const ObjectInspection& o = r.objects.front();  // the one object asked for, always classified
       Prediction& p = ev.predictions[i];
       p = {relative_to(test[i].file, dataset), obj.id, obj.model, test[i].label, o.label, o.match.score};

@@ -29,6 +29,8 @@ PoseTruth read_pose_truth(const std::filesystem::path& truth_yaml) {
   };
   truth.W_T_O = pose_at("pose");
   truth.W_T_S = pose_at("sensor_pose");
+  truth.W_T_R = pose_at("base_pose");
+  if (root["robot"].IsDefined()) truth.robot = r.string(root, "robot");
   if (root["angle"].IsDefined()) truth.angle_deg = r.number(root, "angle");
   return truth;
 }

@@ -274,6 +274,51 @@ TEST_F(DepthCli, PatrolOnPngsWithTheSitesIntrinsicsMapsWhatItMapsFromPcds) {
   EXPECT_GE(std::count(png_history.begin(), png_history.end(), '\n'), 4) << png_history;
 }
 
+// eval over a dataset of depth images: each frame's camera beside it, its sensor pose from its
+// truth sidecar's robot and base_pose. The same predictions as over the PCDs, file for file.
+TEST_F(DepthCli, EvalOverPngsScoresAsOverThePcds) {
+  const cbostm::test::TempDir out;
+  const cbostm::PinholeIntrinsics K = synth_camera();
+  const fs::path data = *dir_ / "data";
+  fs::copy_file(data / "site.yaml", out / "site.yaml");
+  std::size_t frames = 0;
+  for (const auto& e : fs::recursive_directory_iterator(data)) {
+    if (e.path().extension() != ".pcd") continue;
+    const fs::path rel = fs::relative(e.path(), data);
+    if (rel.begin()->string() != "train" && rel.begin()->string() != "test") continue;
+    const fs::path dir = out / rel.parent_path();
+    fs::create_directories(dir);
+    if (!fs::exists(dir / "camera_info.yaml")) write_text(dir / "camera_info.yaml", camera_info_yaml(K));
+    fs::path truth = e.path();
+    truth.replace_extension(".truth.yaml");
+    fs::copy_file(truth, dir / truth.filename());
+    cbostm::write_depth_png(dir / (e.path().stem().string() + ".png"), millimetre_image(cbostm::read_frame(e.path()), K).view());
+    ++frames;
+  }
+  ASSERT_GE(frames, 8U);
+  const auto eval = run_command("'" + kCboscan + "' eval " + q(out.path()) + " --out " + q(out / "report"));
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  auto predictions = [](const fs::path& csv, const std::string& ext) {
+    std::ifstream in(csv);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string t = text.str();
+    for (std::size_t at; (at = t.find(ext)) != std::string::npos;) t.erase(at, ext.size());
+    return t;
+  };
+  const std::string png = predictions(out / "report/predictions.csv", ".png");
+  EXPECT_EQ(png, predictions(*dir_ / "report/predictions.csv", ".pcd"));
+  EXPECT_GE(std::count(png.begin(), png.end(), '\n'), 5) << png;
+  // Without base_pose in its sidecar a depth image has no pose: one message naming it and the key.
+  const fs::path one = out / "test" / fs::relative(test_frames().front(), data / "test");
+  fs::path truth = one;
+  truth.replace_extension(".truth.yaml");
+  write_text(truth, "object: window_201\nlabel: open\n");
+  const auto refused = run_command("'" + kCboscan + "' eval " + q(out.path()) + " --out " + q(out / "report2"));
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_HAS(refused.err, "needs robot: and base_pose:");
+}
+
 TEST_F(DepthCli, EachMissingOrWrongPieceIsOneMessageAndExitOne) {
   const cbostm::test::TempDir out;
   const cbostm::PinholeIntrinsics K = synth_camera();
