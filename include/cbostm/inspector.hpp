@@ -126,4 +126,17 @@ class Inspector {
 // One object's answer as the JSON object of `cboscan classify --json` (docs/building.md lists the keys).
 [[nodiscard]] std::string inspection_json(const ObjectInspection& o, std::string_view file);
 
+// One frame's answer, for a stream of frames (cbostm_node publishes one per message).
+struct FrameAnswer {
+  std::string_view source;   // e.g. "/camera/depth/points@1765540800.250000000"
+  std::optional<double> stamp;
+  std::string_view status;   // "processed", or "skipped" with `reason`
+  std::string_view reason;
+  std::optional<double> latency_ms;  // message in to answer out, where the caller measured it
+  const std::vector<ObjectInspection>& objects;
+};
+// {"source", "stamp", "status", "reason" (if any), "latency_ms" (if measured), "objects": [the
+// inspection_json object of each, "file" being the source]}, on one line.
+[[nodiscard]] std::string frame_answer_json(const FrameAnswer& answer);
+
 }  // namespace cbostm

@@ -6,9 +6,10 @@
 
 namespace cbostm {
 
-std::string inspection_json(const ObjectInspection& o, std::string_view file) {
+namespace {
+
+void write_inspection(JsonWriter& w, const ObjectInspection& o, std::string_view file) {
   const Classification& c = o.match;
-  JsonWriter w;
   w.begin_object();
   w.key("file").value(file);
   w.key("object").value(c.object_id);
@@ -33,6 +34,29 @@ std::string inspection_json(const ObjectInspection& o, std::string_view file) {
     if (o.pose->angle_deg) w.key("angle").value(*o.pose->angle_deg);
   }
   w.key("label_from").value(o.label_from_angle ? "angle" : "templates");
+  w.end_object();
+}
+
+}  // namespace
+
+std::string inspection_json(const ObjectInspection& o, std::string_view file) {
+  JsonWriter w;
+  write_inspection(w, o, file);
+  return w.str();
+}
+
+std::string frame_answer_json(const FrameAnswer& a) {
+  JsonWriter w;
+  w.begin_object();
+  w.key("source").value(a.source);
+  if (a.stamp) w.key("stamp").value(*a.stamp);
+  else w.key("stamp").null();
+  w.key("status").value(a.status);
+  if (!a.reason.empty()) w.key("reason").value(a.reason);
+  if (a.latency_ms) w.key("latency_ms").value(*a.latency_ms);
+  w.key("objects").begin_array();
+  for (const ObjectInspection& o : a.objects) write_inspection(w, o, a.source);
+  w.end_array();
   w.end_object();
   return w.str();
 }

@@ -89,10 +89,17 @@ void PatrolRunner::load_references() {
 }
 
 PatrolOutcome PatrolRunner::skip(const std::filesystem::path& frame, double stamp, const std::string& reason) {
+  return skip_key(patrol_frame_key(frame), stamp, reason);
+}
+
+PatrolOutcome PatrolRunner::skip(const StreamFrameInfo& info, const std::string& reason) {
+  return skip_key(info.key, info.stamp, reason);
+}
+
+PatrolOutcome PatrolRunner::skip_key(const std::string& key, double stamp, const std::string& reason) {
   PatrolOutcome out;
   out.status = PatrolOutcome::Status::skipped;
   out.reason = reason;
-  const std::string key = patrol_frame_key(frame);
   if (map_.has_frame(key, stamp)) {
     out.status = PatrolOutcome::Status::already_in_map;
     return out;
@@ -154,16 +161,41 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
   } catch (const std::exception& e) {  // e.g. std::bad_alloc from a frame claiming too many points
     return skip(info.path, info.stamp, fmt::format("{}: cannot be read: {}", info.path.string(), e.what()));
   }
+  return inspect_and_record(frame, W_T_S,
+                            {key, info.path.string(), info.stamp, robot, info.truth_object, info.truth_label, attempt});
+}
+
+PatrolOutcome PatrolRunner::process(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
+                                    const StreamFrameInfo& info) {
+  if (map_.has_frame(info.key, info.stamp)) {
+    PatrolOutcome out;
+    out.status = PatrolOutcome::Status::already_in_map;
+    return out;
+  }
+  const std::string attempt = frame_attempt_subject(info.key, info.stamp);
+  if (const int died = map_.attempts(attempt); died >= kMaxAttempts)
+    return skip(info, fmt::format("{}: refused: the process died while classifying it {} times", info.key, died));
+  map_.begin_attempt(attempt);
+  const std::string robot = info.robot.empty() ? config_.default_robot : info.robot;
+  return inspect_and_record(frame, W_T_S, {info.key, info.key, info.stamp, robot, {}, {}, attempt});
+}
+
+PatrolOutcome PatrolRunner::inspect_and_record(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
+                                               const FrameRecord& rec) {
+  const std::string& key = rec.key;
+  const std::string& shown = rec.shown;
+  const double stamp = rec.stamp;
+  const std::string& robot = rec.robot;
 
   FrameInspection seen_now;
   try {
     seen_now = inspector_.inspect(frame, W_T_S);
   } catch (const std::exception& e) {
-    return skip(info.path, info.stamp, fmt::format("{}: cannot be classified: {}", info.path.string(), e.what()));
+    return skip_key(key, stamp, fmt::format("{}: cannot be classified: {}", shown, e.what()));
   }
   if (seen_now.status == FrameInspection::Status::no_templates)
-    return skip(info.path, info.stamp, fmt::format("{}: {}", info.path.string(), seen_now.message));
-  if (!seen_now.ok()) return skip(info.path, info.stamp, seen_now.message);
+    return skip_key(key, stamp, fmt::format("{}: {}", shown, seen_now.message));
+  if (!seen_now.ok()) return skip_key(key, stamp, seen_now.message);
   std::vector<ObjectInspection>& results = seen_now.objects;
 
   PatrolOutcome out;
@@ -173,17 +205,17 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
   try {
     map_.transaction([&] {
       out.events.clear();
-      map_.end_attempt(attempt);
+      map_.end_attempt(rec.attempt);
       MapFrame f;
       f.path = key;
-      f.stamp = info.stamp;
+      f.stamp = stamp;
       f.robot = robot;
       const std::int64_t frame_id = map_.add_frame(f);
       for (const ObjectInspection& r : results) {
         const Classification& c = r.match;
         MapObservation o;
         o.frame_id = frame_id;
-        o.stamp = info.stamp;
+        o.stamp = stamp;
         o.robot = robot;
         o.object_id = c.object_id;
         o.model = c.model;
@@ -194,7 +226,7 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
         o.runner_up_score = c.runner_up_score;
         o.rejected = c.rejected;
         o.points = c.points;
-        if (info.truth_object == c.object_id) o.truth = info.truth_label;
+        if (!rec.truth_object.empty() && rec.truth_object == c.object_id) o.truth = rec.truth_label;
         o.pose = r.pose;
         ObjectObservation seen;
         seen.id = map_.add_observation(o);
@@ -220,6 +252,7 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
     throw;
   }
   out.observations = results.size();
+  out.objects = std::move(results);
   return out;
 }
 

@@ -175,6 +175,48 @@ TEST_F(Patrol, TemplatesAreReReadWhileTheRunGoesOn) {
   EXPECT_EQ(runner.process(list.frames[1]).status, cbostm::PatrolOutcome::Status::already_in_map);
 }
 
+// A frame that is not a file (a ROS message) goes through the same bookkeeping: the answers of the
+// file, once per key and stamp, skipped with its reason when nothing is in view.
+TEST_F(Patrol, FramesFromMemoryAreRecordedLikeFiles) {
+  const cbostm::Site site = cbostm::load_site(*data_ / "site.yaml");
+  cbostm::TemplateStore templates(*data_ / "templates");
+  TempDir out;
+  cbostm::SemanticMap by_file(out / "file.db"), by_stream(out / "stream.db");
+  cbostm::PatrolRunner from_file(site, templates, by_file, {"", cbostm::LocalClock{0}});
+  cbostm::PatrolRunner from_stream(site, templates, by_stream, {"", cbostm::LocalClock{0}});
+  TempDir in;
+  cbostm::test::write_patrol_stream(in.path(), cbostm::test::patrol_timeline(4));
+  const auto list = cbostm::list_patrol_frames({in.path()});
+  ASSERT_EQ(list.frames.size(), 4u);
+  for (const auto& info : list.frames) {
+    const auto a = from_file.process(info);
+    ASSERT_EQ(a.status, cbostm::PatrolOutcome::Status::processed) << a.reason;
+    const cbostm::Frame frame = cbostm::read_frame(info.path);
+    ASSERT_TRUE(info.base_pose.has_value());
+    const cbostm::StreamFrameInfo msg{"/camera/depth/points@" + std::to_string(info.stamp), info.stamp, a.robot};
+    const auto b = from_stream.process(frame, site.sensor_pose(a.robot, *info.base_pose), msg);
+    ASSERT_EQ(b.status, cbostm::PatrolOutcome::Status::processed) << b.reason;
+    ASSERT_EQ(a.objects.size(), b.objects.size());
+    for (std::size_t i = 0; i < a.objects.size(); ++i) {
+      EXPECT_EQ(a.objects[i].label, b.objects[i].label);
+      EXPECT_DOUBLE_EQ(a.objects[i].match.score, b.objects[i].match.score);
+    }
+    EXPECT_EQ(a.events.size(), b.events.size());
+    EXPECT_EQ(from_stream.process(frame, site.sensor_pose(a.robot, *info.base_pose), msg).status,
+              cbostm::PatrolOutcome::Status::already_in_map);
+  }
+  EXPECT_EQ(one(out / "file.db", "SELECT group_concat(label) FROM observations ORDER BY id"),
+            one(out / "stream.db", "SELECT group_concat(label) FROM observations ORDER BY id"));
+  // Looking away from every object: skipped, with the reason, under the message's key.
+  const cbostm::Frame frame = cbostm::read_frame(list.frames[0].path);
+  const cbostm::StreamFrameInfo away{"/camera/depth/points@1", 1.0, "r1"};
+  Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
+  up.translation() = Eigen::Vector3d(0, 0, 500);
+  const auto s = from_stream.process(frame, up, away);
+  EXPECT_EQ(s.status, cbostm::PatrolOutcome::Status::skipped);
+  EXPECT_EQ(one(out / "stream.db", "SELECT reason FROM frames WHERE path = '/camera/depth/points@1'"), s.reason);
+}
+
 TEST_F(Patrol, OnAlertRunsACommandWithTheAlertOnStdin) {
   TempDir out;
   const auto hook = out / "alerts.jsonl";

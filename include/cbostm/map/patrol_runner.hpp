@@ -37,8 +37,17 @@ struct PatrolOutcome {
   std::vector<AlertEvent> events;  // committed to the map
   // Objects with a reference cloud that got no pose in this frame: "OBJECT: no pose: why".
   std::vector<std::string> no_pose;
+  // With processed: what the frame showed, as committed (for a caller that also publishes it).
+  std::vector<ObjectInspection> objects;
 };
 [[nodiscard]] const char* to_string(PatrolOutcome::Status s);
+
+// A frame that is not a file (a ROS message, a bag's message): what the map records it by.
+struct StreamFrameInfo {
+  std::string key;   // how the map knows the frame, e.g. "/camera/depth/points@1765540800.250000000"
+  double stamp = 0;  // [s since the Unix epoch]
+  std::string robot;  // empty: the runner's default robot
+};
 
 class PatrolRunner {
  public:
@@ -57,15 +66,31 @@ class PatrolRunner {
   // classifier failure of any kind): the frame is recorded as skipped with the reason. Throws
   // cbostm::Error when the map cannot be written.
   PatrolOutcome process(const PatrolFrameInfo& frame);
+  // A frame already in memory, seen from W_T_S. The same bookkeeping (attempts, skip with the
+  // reason, nothing twice for a key and stamp the map holds) with `info.key` in place of the path.
+  PatrolOutcome process(const FrameView& frame, const Eigen::Isometry3d& W_T_S, const StreamFrameInfo& info);
   // Records a frame refused before it could be read (e.g. a malformed sidecar).
   PatrolOutcome skip(const std::filesystem::path& frame, double stamp, const std::string& reason);
+  PatrolOutcome skip(const StreamFrameInfo& info, const std::string& reason);
 
   [[nodiscard]] const AnomalyDetector& detector() const { return detector_; }
   // The classifier of the templates loaded now (its matchers tell how `score: auto` was resolved).
   [[nodiscard]] const SiteClassifier& classifier() const { return inspector_.classifier(); }
 
  private:
-  void restore_tracks();  // the detector as the map has it (at start, and after a failed commit)
+  void restore_tracks();
+  PatrolOutcome skip_key(const std::string& key, double stamp, const std::string& reason);
+  // What the map records a frame by, however it came.
+  struct FrameRecord {
+    std::string key;    // the map's name for it
+    std::string shown;  // its name in messages
+    double stamp = 0;
+    std::string robot;
+    std::string truth_object, truth_label;
+    std::string attempt;  // the crash-only subject begun for it
+  };
+  // Inspects the frame and commits it with its observations and alerts (its attempt ends).
+  PatrolOutcome inspect_and_record(const FrameView& frame, const Eigen::Isometry3d& W_T_S, const FrameRecord& rec);  // the detector as the map has it (at start, and after a failed commit)
   // Reads the reference clouds of the templates (each once per process and file version) when the
   // templates are loaded, not per frame, the attempt counted in the map; one the process died on kMaxAttempts times, or
   // that cannot be read, is refused for the inspector's poses.
