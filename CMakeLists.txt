@@ -35,6 +35,19 @@ find_package(TIFF 4.5 REQUIRED)  # 4.5: TIFFOpenOptions, per-handle error handle
 # MPI's CMake targets; keep it out of the configure step (libpcl_io.so still links it itself).
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io filters octree)
+# ROS 1 as Debian packages it (ros-core-dev, libtf2-ros-dev, ...): cbostm_node, built when found.
+# Through pkg-config: Debian's catkin CMake configs need catkin_pkg, a Python module it lacks.
+option(CBOSTM_WITH_ROS "Build the ROS 1 node when roscpp and tf2_ros are installed" ON)
+if(CBOSTM_WITH_ROS)
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(CBOSTM_ROS_NODE QUIET IMPORTED_TARGET roscpp tf2_ros)
+    pkg_check_modules(CBOSTM_ROS_BAG QUIET IMPORTED_TARGET rosbag_storage roscpp_serialization)
+  endif()
+  if(NOT CBOSTM_ROS_NODE_FOUND)
+    message(STATUS "cbostm: roscpp/tf2_ros not found: cbostm_node is not built (tools/install-deps.sh installs them)")
+  endif()
+endif()
 
 # Installed binaries find cbostm's libraries without LD_LIBRARY_PATH.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

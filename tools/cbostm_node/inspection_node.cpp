@@ -12,6 +12,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <system_error>
 
@@ -50,13 +51,15 @@ NodeConfig read_config(const ros::NodeHandle& pnh) {
   c.world_frame = pnh.param<std::string>("world_frame", c.world_frame);
   c.robot = pnh.param<std::string>("robot", c.robot);
   c.tf_timeout = pnh.param("tf_timeout", c.tf_timeout);
+  c.tf_cache = pnh.param("tf_cache", c.tf_cache);
+  c.queue_size = std::max(1, pnh.param("queue_size", c.queue_size));
   c.reload_period = pnh.param("reload_period", c.reload_period);
   if (int minutes = 0; pnh.getParam("utc_offset_minutes", minutes)) c.utc_offset_minutes = minutes;
   return c;
 }
 
 InspectionNode::InspectionNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeConfig config)
-    : config_(std::move(config)), nh_(nh), pnh_(pnh), tf_listener_(tf_),
+    : config_(std::move(config)), nh_(nh), pnh_(pnh), tf_(ros::Duration(config_.tf_cache)), tf_listener_(tf_),
       map_([&] {
         std::filesystem::create_directories(config_.map.parent_path().empty() ? "." : config_.map.parent_path());
         return config_.map;
@@ -66,9 +69,9 @@ InspectionNode::InspectionNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeConf
   alerts_pub_ = pnh_.advertise<std_msgs::String>("alerts", 10, /*latch=*/true);
   diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, /*latch=*/true);
-  // Frames come faster than they are classified: keep the newest, not a growing backlog.
-  cloud_sub_ = nh_.subscribe("points", 1, &InspectionNode::on_cloud, this);
-  depth_sub_ = nh_.subscribe("depth/image", 1, &InspectionNode::on_depth, this);
+  // Frames come faster than they are classified: keep the newest few, not a growing backlog.
+  cloud_sub_ = nh_.subscribe("points", config_.queue_size, &InspectionNode::on_cloud, this);
+  depth_sub_ = nh_.subscribe("depth/image", config_.queue_size, &InspectionNode::on_depth, this);
   info_sub_ = nh_.subscribe("depth/camera_info", 1, &InspectionNode::on_camera_info, this);
   reload_timer_ = nh_.createWallTimer(ros::WallDuration(config_.reload_period), &InspectionNode::on_reload_timer, this);
   markers_pub_.publish(area_markers(pipeline_->site, looks_, config_.world_frame));

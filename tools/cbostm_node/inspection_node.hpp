@@ -32,6 +32,8 @@ struct NodeConfig {
   std::string world_frame = "map";  // ~world_frame: the site's frame in TF
   std::string robot;                // ~robot: recorded with each frame
   double tf_timeout = 0.2;          // ~tf_timeout [s]: how long to wait for the sensor's transform
+  double tf_cache = 30.0;           // ~tf_cache [s]: how far back transforms are kept
+  int queue_size = 2;               // ~queue_size: frames waiting; older ones are dropped
   double reload_period = 2.0;       // ~reload_period [s]: how often the site and templates are re-read
   std::optional<int> utc_offset_minutes;  // ~utc_offset_minutes, for `during` windows; unset: TZ
 };

@@ -1,0 +1,16 @@
+# cbostm_node: the ROS 1 node, a thin layer of messages over the library (docs/ros.md).
+add_executable(cbostm_node main.cpp inspection_node.cpp ros_frames.cpp area_markers.cpp)
+target_link_libraries(cbostm_node PRIVATE cbostm::inspect cbostm::map cbostm::io fmt::fmt PkgConfig::CBOSTM_ROS_NODE)
+# ROS's headers are not ours to keep warning-free.
+get_target_property(ros_includes PkgConfig::CBOSTM_ROS_NODE INTERFACE_INCLUDE_DIRECTORIES)
+if(ros_includes)
+  target_include_directories(cbostm_node SYSTEM PRIVATE ${ros_includes})
+endif()
+cbostm_target_options(cbostm_node)
+# The build folder is a ROS package too (package.xml beside the binary): roslaunch finds the node
+# there with ROS_PACKAGE_PATH=<build>/tools/cbostm_node, as the integration test does.
+configure_file(package.xml ${CMAKE_CURRENT_BINARY_DIR}/package.xml COPYONLY)
+configure_file(cbostm.launch ${CMAKE_CURRENT_BINARY_DIR}/cbostm.launch COPYONLY)
+# Installed the catkin way: the node in lib/cbostm/, package.xml and the launch file in share/cbostm/.
+install(TARGETS cbostm_node RUNTIME DESTINATION lib/cbostm)  # catkin_find --libexec looks there
+install(FILES package.xml cbostm.launch DESTINATION ${CMAKE_INSTALL_DATADIR}/cbostm)
