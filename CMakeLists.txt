@@ -35,6 +35,8 @@ find_package(TIFF 4.5 REQUIRED)  # 4.5: TIFFOpenOptions, per-handle error handle
 # MPI's CMake targets; keep it out of the configure step (libpcl_io.so still links it itself).
 set(CMAKE_DISABLE_FIND_PACKAGE_VTK TRUE)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io filters octree)
+# Optional: rosbag input (src/bag), when Debian's ROS 1 packages are installed.
+include(CbostmRos)
 
 # Installed binaries find cbostm's libraries without LD_LIBRARY_PATH.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -8,7 +8,8 @@
 #   eval     metrics, reports, the evaluation protocol
 #   synth    the simulator                                                    zlib private
 #   peers    ESF + nearest neighbour, PointNet                                PCL features, libtorch private
-# Dependencies point one way: core <- io <- match <- pose <- inspect <- map, eval <- peers.
+#   bag      frames and their TF out of ROS 1 bags              rosbag_storage, tf2 private (optional)
+# Dependencies point one way: core <- io <- match <- pose <- inspect <- map, eval <- peers; io <- bag.
 # cbostm::cbostm is all of them. Public headers need Eigen and the standard library only.
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/include/cbostm/version.hpp @ONLY)
 
@@ -50,6 +51,7 @@ add_subdirectory(eval)
 add_subdirectory(map)
 add_subdirectory(synth)
 add_subdirectory(peers)
+add_subdirectory(bag)
 
 # The umbrella: every component.
 add_library(cbostm INTERFACE)

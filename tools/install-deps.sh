@@ -9,6 +9,10 @@ packages=(
   libpng-dev libtiff-dev  # depth images (docs/file-formats.md)
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-yaml  # the 100-hour run's scripts (tests/map/long_run, docs/patrol.md)
+  # ROS 1 (Debian's own packaging): rosbag reading and TF (src/bag), the node, rosmaster and `rosbag play`.
+  # Without them the library and cboscan build without bag support (docs/building.md).
+  librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev libtf2-dev libtf2-msgs-dev
+  libtf2-ros-dev ros-core-dev ros-core
 )
 # --with-peers: libtorch for the PointNet peer (docs/peers.md), and an optimised BLAS, without
 # which libtorch falls back to the reference BLAS and trains several times slower.

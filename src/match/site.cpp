@@ -327,9 +327,18 @@ Site load_site(const std::filesystem::path& path) {
   const YAML::Node root = yaml::load_file(path);
   const yaml::Reader r(path);
   if (!root.IsDefined() || root.IsNull()) throw Error(fmt::format("{}: the file is empty", path.string()));
-  r.expect_map(root, "site file", {"robots", "objects"});
+  r.expect_map(root, "site file", {"world_frame", "robots", "objects"});
   Site site;
   site.path = path;
+  if (const YAML::Node world = root["world_frame"]; world.IsDefined() && !world.IsNull()) {
+    site.world_frame = r.as_string(world, "world_frame");
+    // TF frame ids: names as ROS writes them (a leading or inner '/' included), nothing to print oddly.
+    const bool printable = std::all_of(site.world_frame.begin(), site.world_frame.end(),
+                                       [](char c) { return c > ' ' && c < 127; });
+    if (site.world_frame.empty() || site.world_frame.size() > 256 || !printable)
+      r.fail(world, "world_frame", fmt::format("'{}' is not a TF frame id (1-256 printable characters, no spaces)",
+                                               yaml::excerpt(site.world_frame)));
+  }
   if (const YAML::Node robots = root["robots"]; robots.IsDefined() && !robots.IsNull()) {
     if (!robots.IsMap()) r.fail(robots, "robots", "expected a map: name -> { sensor: { xyz, rpy } }");
     for (const auto& kv : robots) {

@@ -118,6 +118,9 @@ struct ObjectSpec {
 
 struct Site {
   std::filesystem::path path;
+  // The TF frame the areas and robot poses are in (site file key `world_frame`): rosbags look the
+  // sensor up in it.
+  std::string world_frame = "map";
   std::vector<RobotSpec> robots;
   std::vector<ObjectSpec> objects;
 
