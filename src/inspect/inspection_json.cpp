@@ -49,7 +49,7 @@ std::string frame_answer_json(const FrameAnswer& a) {
   JsonWriter w;
   w.begin_object();
   w.key("source").value(a.source);
-  if (a.stamp) w.key("stamp").value(*a.stamp);
+  if (a.stamp) w.key("stamp").value_fixed(*a.stamp, 9);
   else w.key("stamp").null();
   w.key("status").value(a.status);
   if (!a.reason.empty()) w.key("reason").value(a.reason);

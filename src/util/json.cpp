@@ -120,6 +120,18 @@ JsonWriter& JsonWriter::value(std::string_view s) {
   out_ += '"';
   return *this;
 }
+JsonWriter& JsonWriter::value_fixed(double d, int decimals) {
+  separate();
+  if (!std::isfinite(d)) {
+    out_ += "null";
+    return *this;
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, d);
+  out_ += buf;
+  return *this;
+}
+
 JsonWriter& JsonWriter::value(double d) {
   separate();
   if (!std::isfinite(d)) {

@@ -18,6 +18,9 @@ class JsonWriter {
   JsonWriter& value(std::string_view s);
   JsonWriter& value(const char* s) { return value(std::string_view(s)); }
   JsonWriter& value(double d);  // non-finite numbers become null
+  // With `decimals` digits after the point: a time in seconds since the epoch keeps its
+  // nanoseconds, which value()'s ten significant digits would round away.
+  JsonWriter& value_fixed(double d, int decimals);
   JsonWriter& value(std::int64_t i);
   JsonWriter& value(std::size_t u) { return value(static_cast<std::int64_t>(u)); }
   JsonWriter& value(int i) { return value(static_cast<std::int64_t>(i)); }

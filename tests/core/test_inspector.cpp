@@ -79,6 +79,25 @@ TEST_F(InspectorWithTemplates, AnswersWhatTheFrameShows) {
   EXPECT_FALSE(r.objects[0].pose.has_value());
 }
 
+// The per-frame answer a stream publishes: its objects as classify --json has them, one line.
+TEST_F(InspectorWithTemplates, AFramesAnswerIsOneJsonLineWithItsObjects) {
+  const cbostm::FrameInspection r = inspector_->inspect(frame_of(true, 7));
+  ASSERT_TRUE(r.ok()) << r.message;
+  const std::string json =
+      cbostm::frame_answer_json({"/camera/points@12.000000001", 12.000000001, "processed", "", 3.5, r.objects});
+  EXPECT_EQ(json.find('\n'), std::string::npos) << json;
+  EXPECT_EQ(json.rfind("{\"source\":\"/camera/points@12.000000001\",\"stamp\":12.000000001,\"status\":\"processed\","
+                       "\"latency_ms\":3.5,\"objects\":[",
+                       0),
+            0U)
+      << json;
+  EXPECT_NE(json.find(cbostm::inspection_json(r.objects[0], "/camera/points@12.000000001")), std::string::npos) << json;
+  // Skipped: the reason, escaped, and no objects.
+  const std::vector<cbostm::ObjectInspection> none;
+  const std::string skipped = cbostm::frame_answer_json({"t@1", std::nullopt, "skipped", "no \"z\"\n", std::nullopt, none});
+  EXPECT_EQ(skipped, R"({"source":"t@1","stamp":null,"status":"skipped","reason":"no \"z\"\n","objects":[]})");
+}
+
 TEST_F(InspectorWithTemplates, AnObjectTheSiteDoesNotKnowThrowsNamingTheSite) {
   cbostm::InspectOptions only;
   only.object = "ext_9";

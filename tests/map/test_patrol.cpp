@@ -192,9 +192,9 @@ TEST_F(Patrol, FramesFromMemoryAreRecordedLikeFiles) {
     const auto a = from_file.process(info);
     ASSERT_EQ(a.status, cbostm::PatrolOutcome::Status::processed) << a.reason;
     const cbostm::Frame frame = cbostm::read_frame(info.path);
-    ASSERT_TRUE(info.base_pose.has_value());
+    const Eigen::Isometry3d W_T_S = info.base_pose ? site.sensor_pose(a.robot, *info.base_pose) : frame.W_T_S;
     const cbostm::StreamFrameInfo msg{"/camera/depth/points@" + std::to_string(info.stamp), info.stamp, a.robot};
-    const auto b = from_stream.process(frame, site.sensor_pose(a.robot, *info.base_pose), msg);
+    const auto b = from_stream.process(frame, W_T_S, msg);
     ASSERT_EQ(b.status, cbostm::PatrolOutcome::Status::processed) << b.reason;
     ASSERT_EQ(a.objects.size(), b.objects.size());
     for (std::size_t i = 0; i < a.objects.size(); ++i) {
@@ -202,7 +202,7 @@ TEST_F(Patrol, FramesFromMemoryAreRecordedLikeFiles) {
       EXPECT_DOUBLE_EQ(a.objects[i].match.score, b.objects[i].match.score);
     }
     EXPECT_EQ(a.events.size(), b.events.size());
-    EXPECT_EQ(from_stream.process(frame, site.sensor_pose(a.robot, *info.base_pose), msg).status,
+    EXPECT_EQ(from_stream.process(frame, W_T_S, msg).status,
               cbostm::PatrolOutcome::Status::already_in_map);
   }
   EXPECT_EQ(one(out / "file.db", "SELECT group_concat(label) FROM observations ORDER BY id"),

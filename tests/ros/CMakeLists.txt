@@ -6,10 +6,11 @@ if(NOT (TARGET cbostm_node AND TARGET cbostm_ros_bag AND CBOSTM_ROSMASTER AND CB
   message(STATUS "cbostm: the ROS node test is not built (needs cbostm_node, rosbag_storage, rosmaster, roslaunch, rosbag)")
   return()
 endif()
-cbostm_add_test(test_ros_node test_node.cpp)
+cbostm_add_test(test_ros_node test_node.cpp ros_harness.cpp)
+# ros_harness.cpp includes ROS 1's headers, which compile only as C++17; the test sees it through
+# ros_harness.hpp (std and Eigen only).
+set_source_files_properties(ros_harness.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_include_directories(test_ros_node PRIVATE ${PROJECT_SOURCE_DIR}/tests/map)
 target_link_libraries(test_ros_node PRIVATE PkgConfig::CBOSTM_ROS_NODE cbostm_ros_bag SQLite::SQLite3)
-get_target_property(ros_includes cbostm_ros_bag INTERFACE_INCLUDE_DIRECTORIES)
-target_include_directories(test_ros_node SYSTEM PRIVATE ${ros_includes})
 target_compile_definitions(test_ros_node PRIVATE CBOSTM_NODE_DIR="$<TARGET_FILE_DIR:cbostm_node>")
 add_dependencies(test_ros_node cboscan cbostm_node)

@@ -6,14 +6,9 @@
 #include <cbostm/match/site.hpp>
 
 #include "map_rows.hpp"
+#include "ros_harness.hpp"
 #include "run_command.hpp"
 #include "temp_dir.hpp"
-
-#include <ros/ros.h>
-#include <rosbag/bag.h>
-#include <sensor_msgs/PointCloud2.h>
-#include <std_msgs/String.h>
-#include <tf2_msgs/TFMessage.h>
 
 #include <gtest/gtest.h>
 
@@ -31,7 +26,6 @@
 #include <fstream>
 #include <iterator>
 #include <map>
-#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -46,7 +40,13 @@ const std::string kCboscan = CBOSTM_CBOSCAN;
 const fs::path kNodeDir = CBOSTM_NODE_DIR;  // the build's ROS package: cbostm_node, package.xml, cbostm.launch
 const std::string kTopic = "/camera/depth/points";
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+// Quoted for the shell. Appended piece by piece: "'" + s + "'" trips GCC 12's -Wrestrict (a false alarm).
+std::string q(const fs::path& p) {
+  std::string s = "'";
+  s += p.string();
+  s += '\'';
+  return s;
+}
 
 std::string text_of(const fs::path& p) {
   std::ifstream in(p);
@@ -71,7 +71,7 @@ int free_port() {
 // would, then SIGKILL if it does not end in time.
 class Process {
  public:
-  explicit Process(const std::string& command) : pid_(cbostm::test::spawn("exec setsid " + command)) {}
+  explicit Process(const std::string& command) : pid_(cbostm::test::spawn("setsid " + command)) {}
   ~Process() { stop(); }
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
@@ -110,64 +110,7 @@ bool wait_for(Pred pred, std::chrono::seconds timeout) {
   return pred();
 }
 
-geometry_msgs::TransformStamped transform(const Eigen::Isometry3d& T, const std::string& parent,
-                                          const std::string& child, ros::Time stamp) {
-  geometry_msgs::TransformStamped t;
-  t.header.stamp = stamp;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.transform.translation.x = T.translation().x();
-  t.transform.translation.y = T.translation().y();
-  t.transform.translation.z = T.translation().z();
-  const Eigen::Quaterniond r(T.linear());
-  t.transform.rotation.w = r.w();
-  t.transform.rotation.x = r.x();
-  t.transform.rotation.y = r.y();
-  t.transform.rotation.z = r.z();
-  return t;
-}
-
-// As an Astra driver publishes it: x y z float32 and 4 bytes of padding per point, organised.
-sensor_msgs::PointCloud2 cloud_of(const cbostm::Frame& f, ros::Time stamp, const std::string& frame_id,
-                                  bool with_z = true) {
-  sensor_msgs::PointCloud2 c;
-  c.header.stamp = stamp;
-  c.header.frame_id = frame_id;
-  c.width = f.width;
-  c.height = f.height;
-  for (const char* name : {"x", "y", "z"}) {
-    if (!with_z && std::string(name) == "z") break;
-    sensor_msgs::PointField field;
-    field.name = name;
-    field.offset = static_cast<std::uint32_t>(4 * c.fields.size());
-    field.datatype = sensor_msgs::PointField::FLOAT32;
-    field.count = 1;
-    c.fields.push_back(field);
-  }
-  c.point_step = 16;
-  c.row_step = c.point_step * c.width;
-  c.is_dense = false;
-  c.data.assign(static_cast<std::size_t>(c.row_step) * c.height, 0);
-  for (std::size_t i = 0; i < f.points.size(); ++i) std::memcpy(&c.data[i * c.point_step], f.points[i].data(), 12);
-  return c;
-}
-
-template <class M>
-boost::shared_ptr<ros::M_string> latched_connection(const std::string& topic) {
-  auto h = boost::make_shared<ros::M_string>();
-  (*h)["topic"] = topic;
-  (*h)["type"] = ros::message_traits::datatype<M>();
-  (*h)["md5sum"] = ros::message_traits::md5sum<M>();
-  (*h)["message_definition"] = ros::message_traits::definition<M>();
-  (*h)["callerid"] = "/cbostm_test";
-  (*h)["latching"] = "1";
-  return h;
-}
-
-struct StreamFrame {
-  cbostm::PatrolFrameInfo info;
-  ros::Time stamp;
-};
+namespace rh = cbostm::test::ros_harness;
 
 class RosNode : public ::testing::Test {
  protected:
@@ -185,7 +128,7 @@ class RosNode : public ::testing::Test {
         ASSERT_EQ(r.exit_code, 0) << r.err;
       }
     for (const auto& info : cbostm::list_patrol_frames({d / "sim" / "stream"}).frames)
-      frames_->push_back({info, ros::Time(info.stamp)});
+      frames_->push_back(info);
     ASSERT_GE(frames_->size(), 8u);
   }
   static void TearDownTestSuite() {
@@ -193,10 +136,10 @@ class RosNode : public ::testing::Test {
     frames_->clear();
   }
   static TempDir* data_;
-  static std::vector<StreamFrame>* frames_;
+  static std::vector<cbostm::PatrolFrameInfo>* frames_;
 };
 TempDir* RosNode::data_ = nullptr;
-std::vector<StreamFrame>* RosNode::frames_ = new std::vector<StreamFrame>;
+std::vector<cbostm::PatrolFrameInfo>* RosNode::frames_ = new std::vector<cbostm::PatrolFrameInfo>;
 
 TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages) {
   const fs::path d = data_->path();
@@ -204,31 +147,24 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
 
   // The bag: the robot's base in the map on /tf per frame, the camera on the base on /tf_static,
   // the clouds; bag time 0.3 s apart (the stamps are a minute apart). Two bad clouds in the middle:
-  // one in a frame TF does not know, one without z.
+  // one in a frame TF does not know, one without z (TF can place it).
   const fs::path bag_path = d / "patrol.bag";
-  std::size_t bad_at = frames_->size() / 2;
-  {
-    rosbag::Bag bag(bag_path.string(), rosbag::bagmode::Write);
-    ros::Time t(100, 0);
-    tf2_msgs::TFMessage fixed;
-    fixed.transforms.push_back(transform(site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", t));
-    bag.write("/tf_static", t, fixed, latched_connection<tf2_msgs::TFMessage>("/tf_static"));
-    for (std::size_t i = 0; i < frames_->size(); ++i) {
-      const StreamFrame& f = (*frames_)[i];
-      ASSERT_TRUE(f.info.base_pose.has_value());
-      t += ros::Duration(0.3);
-      tf2_msgs::TFMessage tf;
-      tf.transforms.push_back(transform(*f.info.base_pose, "map", "base_link", f.stamp));
-      bag.write("/tf", t, tf);
-      const cbostm::Frame frame = cbostm::read_frame(f.info.path);
-      bag.write(kTopic, t + ros::Duration(0.01), cloud_of(frame, f.stamp, "camera_depth_optical_frame"));
-      if (i == bad_at) {
-        bag.write(kTopic, t + ros::Duration(0.1), cloud_of(frame, f.stamp + ros::Duration(1), "nowhere"));
-        bag.write(kTopic, t + ros::Duration(0.2),
-                  cloud_of(frame, f.stamp + ros::Duration(2), "camera_depth_optical_frame", /*with_z=*/false));
-      }
+  const std::size_t bad_at = frames_->size() / 2;
+  std::vector<rh::BagStep> steps;
+  for (std::size_t i = 0; i < frames_->size(); ++i) {
+    const cbostm::PatrolFrameInfo& f = (*frames_)[i];
+    ASSERT_TRUE(f.base_pose.has_value());
+    const cbostm::Frame frame = cbostm::read_frame(f.path);
+    rh::BagStep step{{{*f.base_pose, "map", "base_link", f.stamp}}, {}};
+    step.clouds.push_back({frame.points, frame.width, frame.height, f.stamp, "camera_depth_optical_frame", true});
+    if (i == bad_at) {
+      step.tf.push_back({*f.base_pose, "map", "base_link", f.stamp + 2});  // TF has it: the cloud alone is wrong
+      step.clouds.push_back({frame.points, frame.width, frame.height, f.stamp + 1, "nowhere", true});
+      step.clouds.push_back({frame.points, frame.width, frame.height, f.stamp + 2, "camera_depth_optical_frame", false});
     }
+    steps.push_back(std::move(step));
   }
+  rh::write_bag(bag_path, kTopic, {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0}, steps, 0.3);
 
   // ROS on the loopback address, with its logs in the test's folder.
   const int port = free_port();
@@ -238,49 +174,39 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
   ::setenv("ROS_HOME", (d / "ros_home").c_str(), 1);
   ::setenv("ROS_PACKAGE_PATH", kNodeDir.c_str(), 1);
   Process master("rosmaster --core -p " + std::to_string(port) + " > " + q(d / "master.log") + " 2>&1");
-  ros::init(ros::M_string{}, "cbostm_test", ros::init_options::AnonymousName | ros::init_options::NoSigintHandler);
-  ASSERT_TRUE(wait_for([] { return ros::master::check(); }, std::chrono::seconds(30))) << "rosmaster did not start";
-
-  std::mutex m;
-  std::vector<std::string> states;
-  ros::NodeHandle nh;
-  ros::Subscriber sub = nh.subscribe<std_msgs::String>("/cbostm/states", 100, [&](const std_msgs::String::ConstPtr& s) {
-    const std::lock_guard<std::mutex> lock(m);
-    states.push_back(s->data);
-  });
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
+  std::unique_ptr<rh::StringListener> listener;
+  try {
+    listener = std::make_unique<rh::StringListener>("/cbostm/states", 60);
+  } catch (const std::exception& e) {
+    FAIL() << e.what() << "; rosmaster says:\n" << text_of(d / "master.log");
+  }
 
   const fs::path node_map = d / "node.db";
-  Process node("roslaunch --wait " + q(kNodeDir / "cbostm.launch") + " site:=" + q(d / "sim" / "site.yaml") +
+  Process node("roslaunch " + q(kNodeDir / "cbostm.launch") + " site:=" + q(d / "sim" / "site.yaml") +
                " templates:=" + q(d / "templates") + " map:=" + q(node_map) + " robot:=r1 points:=" + kTopic +
                " tf_cache:=7200 queue_size:=100 utc_offset_minutes:=0 > " + q(d / "node.log") + " 2>&1");
-  ASSERT_TRUE(wait_for([&] { return sub.getNumPublishers() > 0; }, std::chrono::seconds(90)))
-      << "the node did not come up:\n" << text_of(d / "node.log");
+  ASSERT_TRUE(wait_for([&] { return listener->has_publisher(); }, std::chrono::seconds(90)))
+      << "the node did not come up:\n"
+      << text_of(d / "node.log") << "\nrosnode list: " << run_command("timeout 20 rosnode list").out
+      << "\nrostopic info: " << run_command("timeout 20 rostopic info /cbostm/states 2>&1").out;
   const auto play = run_command("rosbag play --quiet --wait-for-subscribers " + q(bag_path));
   ASSERT_EQ(play.exit_code, 0) << play.err;
   const std::size_t expected = frames_->size() + 2;
-  EXPECT_TRUE(wait_for(
-      [&] {
-        const std::lock_guard<std::mutex> lock(m);
-        return states.size() >= expected;
-      },
-      std::chrono::seconds(120)));
+  EXPECT_TRUE(wait_for([&] { return listener->received().size() >= expected; }, std::chrono::seconds(120)));
   EXPECT_TRUE(node.running()) << "the node died on the way";
   EXPECT_NE(node.stop(), -1) << "the node did not stop on SIGINT:\n" << text_of(d / "node.log");
-  spinner.stop();
-  ros::shutdown();
+  const std::vector<std::string> states = listener->received();
+  listener.reset();
 
   // Every message answered, the two bad ones skipped with their reasons, in order.
   ASSERT_EQ(states.size(), expected);
   std::size_t skipped = 0;
-  double latency_sum = 0;
   std::vector<double> latencies;
   for (const std::string& s : states) {
     if (s.find("\"status\":\"skipped\"") != std::string::npos) {
       ++skipped;
       EXPECT_TRUE(s.find("no transform from 'nowhere'") != std::string::npos ||
-                  s.find("without a field 'z'") != std::string::npos)
+                  s.find("no field 'z'") != std::string::npos)
           << s;
       continue;
     }
@@ -288,7 +214,6 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
     const auto at = s.find("\"latency_ms\":");
     ASSERT_NE(at, std::string::npos) << s;
     latencies.push_back(std::stod(s.substr(at + 13)));
-    latency_sum += latencies.back();
   }
   EXPECT_EQ(skipped, 2u);
   std::sort(latencies.begin(), latencies.end());
@@ -311,12 +236,12 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
   EXPECT_EQ(rows(node_map, "SELECT count(*) FROM frames WHERE status = 'skipped'"), std::vector<std::string>{"2"});
 
   std::size_t right = 0, judged = 0;
-  for (const StreamFrame& f : *frames_) {
-    if (f.info.truth_object.empty()) continue;
-    const auto got = rows(node_map, "SELECT label FROM observations WHERE object_id = '" + f.info.truth_object +
-                                        "' AND abs(stamp - " + std::to_string(f.info.stamp) + ") < 1e-3");
+  for (const cbostm::PatrolFrameInfo& f : *frames_) {
+    if (f.truth_object.empty()) continue;
+    const auto got = rows(node_map, "SELECT label FROM observations WHERE object_id = '" + f.truth_object +
+                                        "' AND abs(stamp - " + std::to_string(f.stamp) + ") < 1e-3");
     ++judged;
-    if (got.size() == 1 && got[0] == f.info.truth_label) ++right;
+    if (got.size() == 1 && got[0] == f.truth_label) ++right;
   }
   ASSERT_GT(judged, 0u);
   std::printf("cbostm_node against the truth: %zu of %zu frames right\n", right, judged);

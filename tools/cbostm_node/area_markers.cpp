@@ -5,10 +5,10 @@
 namespace cbostm_node {
 namespace {
 
-std_msgs::ColorRGBA colour(const ObjectLook& look) {
+std_msgs::ColorRGBA colour(const ObjectStatus& look) {
   std_msgs::ColorRGBA c;
   c.a = 0.45f;
-  if (look.label.empty()) c.r = c.g = c.b = 0.6f;
+  if (!look.seen) c.r = c.g = c.b = 0.6f;
   else if (look.alert) c.r = 0.9f, c.g = 0.1f, c.b = 0.1f;
   else if (look.rejected) c.r = 1.0f, c.g = 0.65f, c.b = 0.0f;
   else c.r = 0.1f, c.g = 0.8f, c.b = 0.2f;
@@ -30,14 +30,11 @@ geometry_msgs::Pose pose_of(const Eigen::Isometry3d& T) {
 
 }  // namespace
 
-visualization_msgs::MarkerArray area_markers(const cbostm::Site& site, const std::map<std::string, ObjectLook>& looks,
-                                             const std::string& world_frame) {
+visualization_msgs::MarkerArray area_markers(const std::vector<ObjectStatus>& objects, const std::string& world_frame) {
   visualization_msgs::MarkerArray out;
   int id = 0;
-  for (const cbostm::ObjectSpec& o : site.objects) {
-    const auto it = looks.find(o.id);
-    const ObjectLook look = it == looks.end() ? ObjectLook{} : it->second;
-    const Eigen::Isometry3d W_T_A = o.area.W_T_A();
+  for (const ObjectStatus& look : objects) {
+    const Eigen::Isometry3d& W_T_A = look.W_T_A;
 
     visualization_msgs::Marker box;
     box.header.frame_id = world_frame;
@@ -46,20 +43,20 @@ visualization_msgs::MarkerArray area_markers(const cbostm::Site& site, const std
     box.type = visualization_msgs::Marker::CUBE;
     box.action = visualization_msgs::Marker::ADD;
     box.pose = pose_of(W_T_A);
-    box.scale.x = o.area.size.x();
-    box.scale.y = o.area.size.y();
-    box.scale.z = o.area.size.z();
+    box.scale.x = look.size.x();
+    box.scale.y = look.size.y();
+    box.scale.z = look.size.z();
     box.color = colour(look);
     out.markers.push_back(box);
 
     visualization_msgs::Marker text = box;
     text.ns = "cbostm_labels";
     text.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
-    text.pose.position.z += o.area.size.z() / 2 + 0.15;
+    text.pose.position.z += look.size.z() / 2 + 0.15;
     text.scale.x = text.scale.y = 0;
     text.scale.z = 0.15;  // letter height [m]
     text.color.r = text.color.g = text.color.b = text.color.a = 1.0f;
-    text.text = o.id + ": " + (look.label.empty() ? "not seen" : look.label) + (look.alert ? " (alert)" : "");
+    text.text = look.id + ": " + (look.seen ? look.label : "not seen") + (look.alert ? " (alert)" : "");
     out.markers.push_back(text);
   }
   return out;
