@@ -2,6 +2,8 @@
 
 #include <ros/ros.h>
 #include <rosbag/bag.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
@@ -54,6 +56,34 @@ sensor_msgs::PointCloud2 message_of(const Cloud& f) {
   return c;
 }
 
+sensor_msgs::Image message_of(const DepthImage& d) {
+  sensor_msgs::Image m;
+  m.header.stamp = ros::Time(d.stamp);
+  m.header.frame_id = d.frame_id;
+  m.width = d.width;
+  m.height = d.height;
+  m.encoding = d.encoding;
+  m.is_bigendian = 0;
+  m.step = 2 * d.width;
+  m.data.resize(d.depth.size() * 2);
+  std::memcpy(m.data.data(), d.depth.data(), m.data.size());
+  return m;
+}
+
+sensor_msgs::CameraInfo message_of(const CameraInfo& c, const DepthImage& d) {
+  sensor_msgs::CameraInfo m;
+  m.header.stamp = ros::Time(d.stamp);
+  m.header.frame_id = d.frame_id;
+  m.width = c.width;
+  m.height = c.height;
+  m.distortion_model = "plumb_bob";
+  m.D.assign(5, 0.0);
+  m.K = {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1};
+  m.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  m.P = {c.fx, 0, c.cx, 0, 0, c.fy, c.cy, 0, 0, 0, 1, 0};
+  return m;
+}
+
 template <class M>
 boost::shared_ptr<ros::M_string> latched(const std::string& topic) {
   auto h = boost::make_shared<ros::M_string>();
@@ -68,8 +98,8 @@ boost::shared_ptr<ros::M_string> latched(const std::string& topic) {
 
 }  // namespace
 
-void write_bag(const std::filesystem::path& path, const std::string& topic, const Transform& fixed,
-               const std::vector<BagStep>& steps, double spacing) {
+void write_bag(const std::filesystem::path& path, const BagTopics& topics, const Transform& fixed,
+               const std::vector<BagStep>& steps, double spacing, const CameraInfo& camera) {
   rosbag::Bag bag(path.string(), rosbag::bagmode::Write);
   ros::Time t(100, 0);
   tf2_msgs::TFMessage statics;
@@ -83,7 +113,12 @@ void write_bag(const std::filesystem::path& path, const std::string& topic, cons
     ros::Time at = t;
     for (const Cloud& c : step.clouds) {
       at += ros::Duration(spacing / 10);
-      bag.write(topic, at, message_of(c));
+      bag.write(topics.points, at, message_of(c));
+    }
+    for (const DepthImage& d : step.images) {
+      at += ros::Duration(spacing / 10);
+      bag.write(topics.camera_info, at, message_of(camera, d));
+      bag.write(topics.image, at + ros::Duration(spacing / 20), message_of(d));
     }
   }
   bag.close();

@@ -26,17 +26,37 @@ struct Transform {
   double stamp = 0;
 };
 
-// One step of the bag: one message of transforms on /tf, then the clouds on `topic`.
+// A depth image as a driver publishes it: one u16 per pixel (16UC1: millimetres), row-major.
+struct DepthImage {
+  std::vector<std::uint16_t> depth;
+  std::uint32_t width = 0, height = 0;
+  double stamp = 0;
+  std::string frame_id;
+  std::string encoding = "16UC1";  // written as given, so a test can publish a wrong one
+};
+
+struct CameraInfo {
+  std::uint32_t width = 0, height = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+};
+
+// One step of the bag: one message of transforms on /tf, then the clouds and the images (each
+// with a CameraInfo of the same stamp).
 struct BagStep {
   std::vector<Transform> tf;
   std::vector<Cloud> clouds;
+  std::vector<DepthImage> images;
+};
+
+struct BagTopics {
+  std::string points, image, camera_info;
 };
 
 // A bag as a robot records it: `fixed` latched on /tf_static, then the steps `spacing` seconds of
 // bag time apart (the stamps are the messages' own). Clouds as an Astra driver publishes them: x y
 // z float32 and 4 bytes of padding per point.
-void write_bag(const std::filesystem::path& path, const std::string& topic, const Transform& fixed,
-               const std::vector<BagStep>& steps, double spacing);
+void write_bag(const std::filesystem::path& path, const BagTopics& topics, const Transform& fixed,
+               const std::vector<BagStep>& steps, double spacing, const CameraInfo& camera = {});
 
 // This process as a ROS node (master at ROS_MASTER_URI) listening to a std_msgs/String topic.
 class StringListener {

@@ -4,6 +4,7 @@
 #include <cbostm/io/frame_io.hpp>
 #include <cbostm/map/patrol_input.hpp>
 #include <cbostm/match/site.hpp>
+#include <cbostm/synth/sensor_model.hpp>
 
 #include "map_rows.hpp"
 #include "ros_harness.hpp"
@@ -21,6 +22,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -141,6 +143,70 @@ class RosNode : public ::testing::Test {
 TempDir* RosNode::data_ = nullptr;
 std::vector<cbostm::PatrolFrameInfo>* RosNode::frames_ = new std::vector<cbostm::PatrolFrameInfo>;
 
+// What the node published while one bag played, and the map it wrote.
+struct NodeRun {
+  std::vector<std::string> states;
+  fs::path map;
+};
+
+// Starts rosmaster and the node (through its launch file) on 127.0.0.1, plays `bag` with rosbag
+// play, waits for `expected` answers on /cbostm/states and stops both, as a user would (SIGINT).
+void run_node(const fs::path& d, const std::string& name, const fs::path& bag, const std::string& launch_args,
+              std::size_t expected, NodeRun& run) {
+  const fs::path dir = d / name;
+  fs::create_directories(dir);
+  const int port = free_port();
+  ASSERT_GT(port, 0);
+  ::setenv("ROS_MASTER_URI", ("http://127.0.0.1:" + std::to_string(port)).c_str(), 1);
+  ::setenv("ROS_IP", "127.0.0.1", 1);
+  ::setenv("ROS_HOME", (dir / "ros_home").c_str(), 1);
+  ::setenv("ROS_PACKAGE_PATH", kNodeDir.c_str(), 1);
+  Process master("rosmaster --core -p " + std::to_string(port) + " > " + q(dir / "master.log") + " 2>&1");
+  std::unique_ptr<rh::StringListener> listener;
+  try {
+    listener = std::make_unique<rh::StringListener>("/cbostm/states", 60);
+  } catch (const std::exception& e) {
+    FAIL() << e.what() << "; rosmaster says:\n" << text_of(dir / "master.log");
+  }
+  run.map = dir / "node.db";
+  Process node("roslaunch " + q(kNodeDir / "cbostm.launch") + " site:=" + q(d / "sim" / "site.yaml") +
+               " templates:=" + q(d / "templates") + " map:=" + q(run.map) + " robot:=r1 " + launch_args +
+               " tf_cache:=7200 queue_size:=100 utc_offset_minutes:=0 > " + q(dir / "node.log") + " 2>&1");
+  ASSERT_TRUE(wait_for([&] { return listener->has_publisher(); }, std::chrono::seconds(90)))
+      << "the node did not come up:\n"
+      << text_of(dir / "node.log") << "\nrosnode list: " << run_command("timeout 20 rosnode list").out
+      << "\nrostopic info: " << run_command("timeout 20 rostopic info /cbostm/states 2>&1").out;
+  const auto play = run_command("rosbag play --quiet --wait-for-subscribers " + q(bag));
+  ASSERT_EQ(play.exit_code, 0) << play.err;
+  EXPECT_TRUE(wait_for([&] { return listener->received().size() >= expected; }, std::chrono::seconds(120)));
+  EXPECT_TRUE(node.running()) << "the node died on the way:\n" << text_of(dir / "node.log");
+  EXPECT_NE(node.stop(), -1) << "the node did not stop on SIGINT:\n" << text_of(dir / "node.log");
+  run.states = listener->received();
+}
+
+// The latencies of the processed answers; the skipped ones' reasons.
+void read_states(const std::vector<std::string>& states, std::vector<double>& latencies,
+                 std::vector<std::string>& skipped) {
+  for (const std::string& s : states) {
+    if (s.find("\"status\":\"skipped\"") != std::string::npos) {
+      skipped.push_back(s);
+      continue;
+    }
+    EXPECT_NE(s.find("\"status\":\"processed\""), std::string::npos) << s;
+    const auto at = s.find("\"latency_ms\":");
+    ASSERT_NE(at, std::string::npos) << s;
+    latencies.push_back(std::stod(s.substr(at + 13)));
+  }
+  std::sort(latencies.begin(), latencies.end());
+  if (!latencies.empty())
+    std::printf("cbostm_node latency (message in to state out), %zu frames: median %.1f ms, max %.1f ms\n",
+                latencies.size(), latencies[latencies.size() / 2], latencies.back());
+}
+
+const char* kByStamp =
+    "SELECT printf('%.3f', o.stamp), o.object_id, o.label, printf('%.6f', o.score) FROM observations o "
+    "ORDER BY o.stamp, o.object_id";
+
 TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages) {
   const fs::path d = data_->path();
   const cbostm::Site site = cbostm::load_site(d / "sim" / "site.yaml");
@@ -148,14 +214,14 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
   // The bag: the robot's base in the map on /tf per frame, the camera on the base on /tf_static,
   // the clouds; bag time 0.3 s apart (the stamps are a minute apart). Two bad clouds in the middle:
   // one in a frame TF does not know, one without z (TF can place it).
-  const fs::path bag_path = d / "patrol.bag";
+  const fs::path bag_path = d / "clouds.bag";
   const std::size_t bad_at = frames_->size() / 2;
   std::vector<rh::BagStep> steps;
   for (std::size_t i = 0; i < frames_->size(); ++i) {
     const cbostm::PatrolFrameInfo& f = (*frames_)[i];
     ASSERT_TRUE(f.base_pose.has_value());
     const cbostm::Frame frame = cbostm::read_frame(f.path);
-    rh::BagStep step{{{*f.base_pose, "map", "base_link", f.stamp}}, {}};
+    rh::BagStep step{{{*f.base_pose, "map", "base_link", f.stamp}}, {}, {}};
     step.clouds.push_back({frame.points, frame.width, frame.height, f.stamp, "camera_depth_optical_frame", true});
     if (i == bad_at) {
       step.tf.push_back({*f.base_pose, "map", "base_link", f.stamp + 2});  // TF has it: the cloud alone is wrong
@@ -164,61 +230,20 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
     }
     steps.push_back(std::move(step));
   }
-  rh::write_bag(bag_path, kTopic, {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0}, steps, 0.3);
+  rh::write_bag(bag_path, {kTopic, "", ""}, {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0},
+                steps, 0.3);
+  NodeRun run;
+  run_node(d, "clouds", bag_path, "points:=" + kTopic, frames_->size() + 2, run);
+  if (HasFatalFailure()) return;
 
-  // ROS on the loopback address, with its logs in the test's folder.
-  const int port = free_port();
-  ASSERT_GT(port, 0);
-  ::setenv("ROS_MASTER_URI", ("http://127.0.0.1:" + std::to_string(port)).c_str(), 1);
-  ::setenv("ROS_IP", "127.0.0.1", 1);
-  ::setenv("ROS_HOME", (d / "ros_home").c_str(), 1);
-  ::setenv("ROS_PACKAGE_PATH", kNodeDir.c_str(), 1);
-  Process master("rosmaster --core -p " + std::to_string(port) + " > " + q(d / "master.log") + " 2>&1");
-  std::unique_ptr<rh::StringListener> listener;
-  try {
-    listener = std::make_unique<rh::StringListener>("/cbostm/states", 60);
-  } catch (const std::exception& e) {
-    FAIL() << e.what() << "; rosmaster says:\n" << text_of(d / "master.log");
-  }
-
-  const fs::path node_map = d / "node.db";
-  Process node("roslaunch " + q(kNodeDir / "cbostm.launch") + " site:=" + q(d / "sim" / "site.yaml") +
-               " templates:=" + q(d / "templates") + " map:=" + q(node_map) + " robot:=r1 points:=" + kTopic +
-               " tf_cache:=7200 queue_size:=100 utc_offset_minutes:=0 > " + q(d / "node.log") + " 2>&1");
-  ASSERT_TRUE(wait_for([&] { return listener->has_publisher(); }, std::chrono::seconds(90)))
-      << "the node did not come up:\n"
-      << text_of(d / "node.log") << "\nrosnode list: " << run_command("timeout 20 rosnode list").out
-      << "\nrostopic info: " << run_command("timeout 20 rostopic info /cbostm/states 2>&1").out;
-  const auto play = run_command("rosbag play --quiet --wait-for-subscribers " + q(bag_path));
-  ASSERT_EQ(play.exit_code, 0) << play.err;
-  const std::size_t expected = frames_->size() + 2;
-  EXPECT_TRUE(wait_for([&] { return listener->received().size() >= expected; }, std::chrono::seconds(120)));
-  EXPECT_TRUE(node.running()) << "the node died on the way";
-  EXPECT_NE(node.stop(), -1) << "the node did not stop on SIGINT:\n" << text_of(d / "node.log");
-  const std::vector<std::string> states = listener->received();
-  listener.reset();
-
-  // Every message answered, the two bad ones skipped with their reasons, in order.
-  ASSERT_EQ(states.size(), expected);
-  std::size_t skipped = 0;
+  // Every message answered, the two bad ones skipped with their reasons.
+  ASSERT_EQ(run.states.size(), frames_->size() + 2);
   std::vector<double> latencies;
-  for (const std::string& s : states) {
-    if (s.find("\"status\":\"skipped\"") != std::string::npos) {
-      ++skipped;
-      EXPECT_TRUE(s.find("no transform from 'nowhere'") != std::string::npos ||
-                  s.find("no field 'z'") != std::string::npos)
-          << s;
-      continue;
-    }
-    EXPECT_NE(s.find("\"status\":\"processed\""), std::string::npos) << s;
-    const auto at = s.find("\"latency_ms\":");
-    ASSERT_NE(at, std::string::npos) << s;
-    latencies.push_back(std::stod(s.substr(at + 13)));
-  }
-  EXPECT_EQ(skipped, 2u);
-  std::sort(latencies.begin(), latencies.end());
-  std::printf("cbostm_node latency (message in to state out), %zu frames: median %.1f ms, max %.1f ms\n",
-              latencies.size(), latencies[latencies.size() / 2], latencies.back());
+  std::vector<std::string> skipped;
+  read_states(run.states, latencies, skipped);
+  ASSERT_EQ(skipped.size(), 2u);
+  EXPECT_NE(skipped[0].find("no transform from 'nowhere' to 'map'"), std::string::npos) << skipped[0];
+  EXPECT_NE(skipped[1].find("PointCloud2 has no field 'z'"), std::string::npos) << skipped[1];
 
   // The node's map holds what `cboscan patrol` finds in the same frames, label for label and score
   // for score, and the states agree with the simulator's truth.
@@ -227,25 +252,72 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
                                   q(d / "templates") + " --map " + q(cli_map) + " --utc-offset +00:00 " +
                                   q(d / "sim" / "stream"));
   ASSERT_EQ(patrol.exit_code, 0) << patrol.err;
-  const std::string by_stamp =
-      "SELECT printf('%.3f', o.stamp), o.object_id, o.label, printf('%.6f', o.score) FROM observations o "
-      "ORDER BY o.stamp, o.object_id";
-  const auto from_node = rows(node_map, by_stamp);
-  EXPECT_EQ(from_node, rows(cli_map, by_stamp));
+  const auto from_node = rows(run.map, kByStamp);
+  EXPECT_EQ(from_node, rows(cli_map, kByStamp));
   EXPECT_GE(from_node.size(), frames_->size());
-  EXPECT_EQ(rows(node_map, "SELECT count(*) FROM frames WHERE status = 'skipped'"), std::vector<std::string>{"2"});
+  EXPECT_EQ(rows(run.map, "SELECT count(*) FROM frames WHERE status = 'skipped'"), std::vector<std::string>{"2"});
 
   std::size_t right = 0, judged = 0;
   for (const cbostm::PatrolFrameInfo& f : *frames_) {
     if (f.truth_object.empty()) continue;
-    const auto got = rows(node_map, "SELECT label FROM observations WHERE object_id = '" + f.truth_object +
-                                        "' AND abs(stamp - " + std::to_string(f.stamp) + ") < 1e-3");
+    const auto got = rows(run.map, "SELECT label FROM observations WHERE object_id = '" + f.truth_object +
+                                       "' AND abs(stamp - " + std::to_string(f.stamp) + ") < 1e-3");
     ++judged;
     if (got.size() == 1 && got[0] == f.truth_label) ++right;
   }
   ASSERT_GT(judged, 0u);
   std::printf("cbostm_node against the truth: %zu of %zu frames right\n", right, judged);
   EXPECT_GE(static_cast<double>(right) / judged, 0.8);
+}
+
+// The same frames as a depth camera driver publishes them without a cloud: 16UC1 millimetre
+// images with their CameraInfo. The simulated frames are pinhole images in whole millimetres, so
+// the node's answers are those of the clouds, label for label and score for score. One image of
+// another encoding in the middle is skipped, naming it.
+TEST_F(RosNode, DepthImagesWithCameraInfoGiveTheCloudsAnswers) {
+  const fs::path d = data_->path();
+  const cbostm::Site site = cbostm::load_site(d / "sim" / "site.yaml");
+  const cbostm::synth::SensorModel sensor;
+  const rh::CameraInfo K{static_cast<std::uint32_t>(sensor.width), static_cast<std::uint32_t>(sensor.height),
+                         sensor.fx(), sensor.fy(), sensor.cx(), sensor.cy()};
+  const fs::path bag_path = d / "images.bag";
+  std::vector<rh::BagStep> steps;
+  for (std::size_t i = 0; i < frames_->size(); ++i) {
+    const cbostm::PatrolFrameInfo& f = (*frames_)[i];
+    const cbostm::Frame frame = cbostm::read_frame(f.path);
+    rh::BagStep step{{{*f.base_pose, "map", "base_link", f.stamp}}, {}, {}};
+    rh::DepthImage image{std::vector<std::uint16_t>(frame.points.size(), 0), frame.width, frame.height, f.stamp,
+                         "camera_depth_optical_frame", "16UC1"};
+    for (std::size_t k = 0; k < frame.points.size(); ++k)
+      if (frame.points[k].allFinite()) image.depth[k] = static_cast<std::uint16_t>(std::lround(frame.points[k].z() * 1000));
+    step.images.push_back(image);
+    if (i == frames_->size() / 2) {
+      step.tf.push_back({*f.base_pose, "map", "base_link", f.stamp + 1});  // TF has it: the image alone is wrong
+      image.encoding = "rgb8";
+      image.stamp += 1;
+      step.images.push_back(image);
+    }
+    steps.push_back(std::move(step));
+  }
+  rh::write_bag(bag_path, {"", "/camera/depth/image_raw", "/camera/depth/camera_info"},
+                {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0}, steps, 0.3, K);
+  NodeRun run;
+  run_node(d, "images", bag_path, "depth_image:=/camera/depth/image_raw camera_info:=/camera/depth/camera_info",
+           frames_->size() + 1, run);
+  if (HasFatalFailure()) return;
+  ASSERT_EQ(run.states.size(), frames_->size() + 1);
+  std::vector<double> latencies;
+  std::vector<std::string> skipped;
+  read_states(run.states, latencies, skipped);
+  ASSERT_EQ(skipped.size(), 1u);
+  EXPECT_NE(skipped[0].find("rgb8"), std::string::npos) << skipped[0];
+
+  const fs::path cli_map = d / "cli_images.db";
+  const auto patrol = run_command(kCboscan + " patrol --quiet --site " + q(d / "sim" / "site.yaml") + " --templates " +
+                                  q(d / "templates") + " --map " + q(cli_map) + " --utc-offset +00:00 " +
+                                  q(d / "sim" / "stream"));
+  ASSERT_EQ(patrol.exit_code, 0) << patrol.err;
+  EXPECT_EQ(rows(run.map, kByStamp), rows(cli_map, kByStamp));
 }
 
 }  // namespace
