@@ -1,6 +1,7 @@
 // cbostm_node for real: rosmaster on 127.0.0.1, the node started by its launch file, a bag made
 // from a simulated patrol (`cboscan synth --patrol`) with its TF played by `rosbag play`, and what
 // the node publishes held against the truth and against `cboscan patrol` on the same frames.
+#include <cbostm/inspector.hpp>
 #include <cbostm/io/frame_io.hpp>
 #include <cbostm/map/patrol_input.hpp>
 #include <cbostm/match/site.hpp>
@@ -268,6 +269,21 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
   ASSERT_GT(judged, 0u);
   std::printf("cbostm_node against the truth: %zu of %zu frames right\n", right, judged);
   EXPECT_GE(static_cast<double>(right) / judged, 0.8);
+
+  // Beside the node's latency, for docs/ros.md: the library's one call on the same frames, read
+  // beforehand (what the node adds is TF, the conversion, the map's transaction and ROS).
+  const cbostm::Inspector inspector(d / "sim" / "site.yaml", d / "templates");
+  std::vector<double> inspect_ms;
+  for (const cbostm::PatrolFrameInfo& f : *frames_) {
+    const cbostm::Frame frame = cbostm::read_frame(f.path);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = inspector.inspect(frame, site.sensor_pose("r1", *f.base_pose));
+    inspect_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    EXPECT_TRUE(r.ok()) << r.message;
+  }
+  std::sort(inspect_ms.begin(), inspect_ms.end());
+  std::printf("cbostm::Inspector::inspect on the same frames: median %.1f ms, max %.1f ms\n",
+              inspect_ms[inspect_ms.size() / 2], inspect_ms.back());
 }
 
 // The same frames as a depth camera driver publishes them without a cloud: 16UC1 millimetre
