@@ -1,14 +1,29 @@
-# cbostm_node needs roscpp and tf2_ros on top of what the bag component uses (CbostmRos.cmake).
-# Found through pkg-config: Debian's catkin CMake configs need catkin_pkg, a Python module Debian 12
-# does not ship with them. Defines the imported target PkgConfig::CBOSTM_ROS_NODE when found.
+# cbostm_node needs roscpp, tf2_ros and a few message packages on top of what the bag component
+# uses (CbostmRos.cmake). roscpp and tf2_ros are found through pkg-config: Debian's catkin CMake
+# configs need catkin_pkg, a Python module Debian 12 does not ship with them. Defines the imported
+# target PkgConfig::CBOSTM_ROS_NODE and CBOSTM_ROS_NODE_FOUND when everything is there.
+set(CBOSTM_ROS_NODE_FOUND OFF)
 if(CBOSTM_WITH_ROS)
   find_package(PkgConfig)
   if(PkgConfig_FOUND)
     pkg_check_modules(CBOSTM_ROS_NODE QUIET IMPORTED_TARGET roscpp tf2_ros)
   endif()
-  if(CBOSTM_ROS_NODE_FOUND)
-    message(STATUS "cbostm: cbostm_node on")
+  set(_node_missing "")
+  if(NOT CBOSTM_ROS_NODE_FOUND)
+    list(APPEND _node_missing roscpp tf2_ros)
+  endif()
+  foreach(h std_msgs/String.h diagnostic_msgs/DiagnosticArray.h visualization_msgs/MarkerArray.h)
+    string(MAKE_C_IDENTIFIER "CBOSTM_ROS_H_${h}" var)
+    find_path(${var} ${h})
+    mark_as_advanced(${var})
+    if(NOT ${var})
+      list(APPEND _node_missing ${h})
+    endif()
+  endforeach()
+  if(_node_missing)
+    set(CBOSTM_ROS_NODE_FOUND OFF)
+    message(STATUS "cbostm: cbostm_node is not built: missing ${_node_missing} (tools/install-deps.sh installs them)")
   else()
-    message(STATUS "cbostm: roscpp/tf2_ros not found: cbostm_node is not built (tools/install-deps.sh installs them)")
+    message(STATUS "cbostm: cbostm_node on")
   endif()
 endif()

@@ -1,4 +1,4 @@
 add_subdirectory(cboscan)
-if(TARGET PkgConfig::CBOSTM_ROS_NODE)
+if(CBOSTM_ROS_NODE_FOUND)
   add_subdirectory(cbostm_node)
 endif()
