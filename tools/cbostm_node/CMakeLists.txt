@@ -16,6 +16,9 @@ cbostm_target_options(cbostm_node)
 # there with ROS_PACKAGE_PATH=<build>/tools/cbostm_node, as the integration test does.
 configure_file(package.xml ${CMAKE_CURRENT_BINARY_DIR}/package.xml COPYONLY)
 configure_file(cbostm.launch ${CMAKE_CURRENT_BINARY_DIR}/cbostm.launch COPYONLY)
-# Installed the catkin way: the node in lib/cbostm/, package.xml and the launch file in share/cbostm/.
-install(TARGETS cbostm_node RUNTIME DESTINATION lib/cbostm)  # catkin_find --libexec looks there
+# Installed as a ROS package folder, share/cbostm/ with the node beside package.xml and the launch
+# file: roslaunch and rosrun find it with ROS_PACKAGE_PATH=<prefix>/share (catkin's lib/<package>/
+# would need a catkin workspace marker in the prefix).
+set_target_properties(cbostm_node PROPERTIES INSTALL_RPATH "$ORIGIN/../../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS cbostm_node RUNTIME DESTINATION ${CMAKE_INSTALL_DATADIR}/cbostm)
 install(FILES package.xml cbostm.launch DESTINATION ${CMAKE_INSTALL_DATADIR}/cbostm)
