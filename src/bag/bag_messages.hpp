@@ -43,6 +43,14 @@ struct ImageMessage {
   std::vector<std::uint8_t> data;
 };
 
+// sensor_msgs/CompressedImage; compressedDepth: format "16UC1; compressedDepth png" (or 32FC1),
+// data = a 12-byte header (int32 format, float32 depth quantisation A, B) then a 16-bit PNG.
+struct CompressedImageMessage {
+  MessageHeader header;
+  std::string format;
+  std::vector<std::uint8_t> data;
+};
+
 struct CameraInfoMessage {
   MessageHeader header;
   std::uint32_t width = 0, height = 0;

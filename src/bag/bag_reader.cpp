@@ -3,6 +3,7 @@
 #include <cbostm/core/error.hpp>
 
 #include "bag/bag_message_name.hpp"
+#include "bag/compressed_depth.hpp"
 #include "bag/depth_image_message.hpp"
 #include "bag/point_cloud2.hpp"
 #include "bag/ros_bag_file.hpp"
@@ -19,6 +20,7 @@ namespace {
 
 constexpr const char* kCloudType = "sensor_msgs/PointCloud2";
 constexpr const char* kImageType = "sensor_msgs/Image";
+constexpr const char* kCompressedType = "sensor_msgs/CompressedImage";
 
 std::string joined_types(const bag::TopicSummary& t) {
   std::string out;
@@ -34,10 +36,16 @@ std::string topic_list(const std::vector<bag::TopicSummary>& topics) {
   return out.empty() ? "none" : out;
 }
 
-// <namespace>/camera_info beside /ns/image_raw, as image_transport and the camera drivers name it.
-std::string camera_info_beside(const std::string& image_topic) {
-  const auto slash = image_topic.rfind('/');
-  return (slash == std::string::npos ? std::string() : image_topic.substr(0, slash)) + "/camera_info";
+// The namespace of a topic: /camera/depth of /camera/depth/image_raw.
+std::string namespace_of(const std::string& topic) {
+  const auto slash = topic.rfind('/');
+  return slash == std::string::npos ? std::string() : topic.substr(0, slash);
+}
+
+// <namespace>/camera_info beside /ns/image_raw, as the camera drivers name it; image_transport's
+// compressed topics are one level down (/ns/image_raw/compressedDepth).
+std::string camera_info_beside(const std::string& image_topic, bool compressed) {
+  return namespace_of(compressed ? namespace_of(image_topic) : image_topic) + "/camera_info";
 }
 
 // The CameraInfo nearest the image in time (drivers publish one per image, at its stamp).
@@ -85,14 +93,16 @@ void BagReader::read(const BagReadOptions& options, const std::function<bool(Bag
   const auto has_type = [&](const char* type) {
     return std::find(topic->types.begin(), topic->types.end(), type) != topic->types.end();
   };
-  if (!has_type(kCloudType) && !has_type(kImageType))
-    throw Error(fmt::format("{}: topic {} is {}; frames are read from {} or {} (depth) topics", bag_name,
-                            io::display_name(options.topic), joined_types(*topic), kCloudType, kImageType));
+  if (!has_type(kCloudType) && !has_type(kImageType) && !has_type(kCompressedType))
+    throw Error(fmt::format("{}: topic {} is {}; frames are read from {}, {} (depth) or {} (compressedDepth) topics",
+                            bag_name, io::display_name(options.topic), joined_types(*topic), kCloudType, kImageType,
+                            kCompressedType));
 
   std::vector<bag::CameraInfoMessage> infos;
-  const std::string info_topic =
-      options.camera_info_topic.empty() ? camera_info_beside(options.topic) : options.camera_info_topic;
-  if (has_type(kImageType)) {
+  const bool compressed = has_type(kCompressedType);
+  const std::string info_topic = options.camera_info_topic.empty() ? camera_info_beside(options.topic, compressed)
+                                                                   : options.camera_info_topic;
+  if (has_type(kImageType) || compressed) {
     infos = impl_->file.camera_infos(info_topic);
     if (infos.empty())
       throw Error(fmt::format("{}: no sensor_msgs/CameraInfo on {} for the depth images of {} (name the topic that has "
@@ -103,10 +113,12 @@ void BagReader::read(const BagReadOptions& options, const std::function<bool(Bag
   // The serialized message may be a little larger than its pixels or points; the decoders check those.
   const std::uint64_t max_bytes = options.limits.max_data_bytes + (1u << 20);
   impl_->file.for_each(options.topic, max_bytes, [&](bag::RawMessage&& raw) {
-    const bag::MessageHeader& header =
-        raw.kind == bag::RawMessage::Kind::cloud ? raw.cloud.header : raw.image.header;
+    using Kind = bag::RawMessage::Kind;
+    const bag::MessageHeader& header = raw.kind == Kind::cloud        ? raw.cloud.header
+                                       : raw.kind == Kind::compressed ? raw.compressed.header
+                                                                      : raw.image.header;
     BagMessage out;
-    if (raw.kind == bag::RawMessage::Kind::other) {
+    if (raw.kind == Kind::other) {
       // Not decoded: name it by the time the bag recorded it.
       bag::MessageHeader at;
       at.sec = static_cast<std::uint32_t>(raw.record_time);
@@ -123,10 +135,10 @@ void BagReader::read(const BagReadOptions& options, const std::function<bool(Bag
     out.name = bag::message_name(bag_name, options.topic, header);
     out.stamp = header.stamp();
     try {
-      Frame frame = raw.kind == bag::RawMessage::Kind::cloud
-                        ? bag::cloud_to_frame(raw.cloud, out.name, options.limits)
-                        : bag::image_to_frame(raw.image, nearest(infos, out.stamp), info_topic, out.name,
-                                              options.limits);
+      if (raw.kind == Kind::compressed) raw.image = bag::decode_compressed_depth(raw.compressed, out.name, options.limits);
+      Frame frame = raw.kind == Kind::cloud ? bag::cloud_to_frame(raw.cloud, out.name, options.limits)
+                                            : bag::image_to_frame(raw.image, nearest(infos, out.stamp), info_topic,
+                                                                  out.name, options.limits);
       std::string why;
       if (header.frame_id.empty()) {
         out.refusal = fmt::format("{}: the message header has no frame_id, so its sensor pose is unknown", out.name);

@@ -8,6 +8,7 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2/buffer_core.h>
@@ -181,6 +182,13 @@ void RosBagFile::for_each(const std::string& topic, std::uint64_t max_bytes,
           out.kind = RawMessage::Kind::image;
           out.image.header = header_of(msg->header, m.getTime());
           copy(*msg, out.image);
+        }
+      } else if (!out.too_big && out.type == "sensor_msgs/CompressedImage") {
+        if (const auto msg = m.instantiate<sensor_msgs::CompressedImage>()) {
+          out.kind = RawMessage::Kind::compressed;
+          out.compressed.header = header_of(msg->header, m.getTime());
+          out.compressed.format = msg->format;
+          out.compressed.data = msg->data;
         }
       }
     } catch (const std::exception& e) {

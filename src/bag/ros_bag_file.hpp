@@ -23,7 +23,7 @@ struct TopicSummary {
 };
 
 struct RawMessage {
-  enum class Kind { cloud, image, other };
+  enum class Kind { cloud, image, compressed, other };
   Kind kind = Kind::other;
   std::string type;           // as the bag's connection names it
   double record_time = 0.0;   // when the bag recorded it
@@ -31,6 +31,7 @@ struct RawMessage {
   bool too_big = false;       // bytes beyond the caller's limit: not decoded
   CloudMessage cloud;         // kind == cloud
   ImageMessage image;         // kind == image
+  CompressedImageMessage compressed;  // kind == compressed
 };
 
 class RosBagFile {

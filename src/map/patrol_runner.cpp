@@ -155,15 +155,42 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
     return skip(info.path, info.stamp, fmt::format("{}: cannot be read: {}", info.path.string(), e.what()));
   }
 
+  return inspect_and_commit(key, info, robot, frame, W_T_S, attempt);
+}
+
+PatrolOutcome PatrolRunner::process_frame(const std::string& name, double stamp, const std::string& robot,
+                                          const Frame& frame, const Eigen::Isometry3d& W_T_S) {
+  if (map_.has_frame(name, stamp)) {
+    PatrolOutcome out;
+    out.status = PatrolOutcome::Status::already_in_map;
+    return out;
+  }
+  const std::string attempt = frame_attempt_subject(name, stamp);
+  if (const int died = map_.attempts(attempt); died >= kMaxAttempts)
+    return skip(name, stamp,
+                fmt::format("{}: refused: the process died while classifying it {} times", name, died));
+  map_.begin_attempt(attempt);
+  PatrolFrameInfo info;
+  info.path = name;
+  info.stamp = stamp;
+  info.robot = robot;
+  return inspect_and_commit(name, info, robot, frame, W_T_S, attempt);
+}
+
+PatrolOutcome PatrolRunner::inspect_and_commit(const std::string& key, const PatrolFrameInfo& info,
+                                               const std::string& robot, const Frame& frame,
+                                               const Eigen::Isometry3d& W_T_S, const std::string& attempt) {
+  const std::string shown = info.path.string();
+  const double stamp = info.stamp;
   FrameInspection seen_now;
   try {
     seen_now = inspector_.inspect(frame, W_T_S);
   } catch (const std::exception& e) {
-    return skip(info.path, info.stamp, fmt::format("{}: cannot be classified: {}", info.path.string(), e.what()));
+    return skip(info.path, stamp, fmt::format("{}: cannot be classified: {}", shown, e.what()));
   }
   if (seen_now.status == FrameInspection::Status::no_templates)
-    return skip(info.path, info.stamp, fmt::format("{}: {}", info.path.string(), seen_now.message));
-  if (!seen_now.ok()) return skip(info.path, info.stamp, seen_now.message);
+    return skip(info.path, stamp, fmt::format("{}: {}", shown, seen_now.message));
+  if (!seen_now.ok()) return skip(info.path, stamp, seen_now.message);
   std::vector<ObjectInspection>& results = seen_now.objects;
 
   PatrolOutcome out;
@@ -176,14 +203,14 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
       map_.end_attempt(attempt);
       MapFrame f;
       f.path = key;
-      f.stamp = info.stamp;
+      f.stamp = stamp;
       f.robot = robot;
       const std::int64_t frame_id = map_.add_frame(f);
       for (const ObjectInspection& r : results) {
         const Classification& c = r.match;
         MapObservation o;
         o.frame_id = frame_id;
-        o.stamp = info.stamp;
+        o.stamp = stamp;
         o.robot = robot;
         o.object_id = c.object_id;
         o.model = c.model;

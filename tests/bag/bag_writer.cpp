@@ -3,6 +3,7 @@
 
 #include <rosbag/bag.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/String.h>
@@ -66,6 +67,14 @@ void BagWriter::image(const std::string& topic, const bag::ImageMessage& i) {
   m.step = i.step;
   m.data = i.data;
   impl_->bag.write(topic, record_time(i.header), m);
+}
+
+void BagWriter::compressed_image(const std::string& topic, const bag::CompressedImageMessage& c) {
+  sensor_msgs::CompressedImage m;
+  m.header = header(c.header);
+  m.format = c.format;
+  m.data = c.data;
+  impl_->bag.write(topic, record_time(c.header), m);
 }
 
 void BagWriter::camera_info(const std::string& topic, const bag::CameraInfoMessage& c) {

@@ -22,6 +22,7 @@ class BagWriter {
   // Each message is recorded at its header's stamp (at 1 s when that is zero).
   void cloud(const std::string& topic, const bag::CloudMessage& cloud);
   void image(const std::string& topic, const bag::ImageMessage& image);
+  void compressed_image(const std::string& topic, const bag::CompressedImageMessage& image);
   void camera_info(const std::string& topic, const bag::CameraInfoMessage& info);
   // parent_T_child on /tf, or on /tf_static when `is_static`.
   void transform(const std::string& parent, const std::string& child, const Eigen::Isometry3d& parent_T_child,

@@ -60,6 +60,15 @@ void expect_near(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   EXPECT_TRUE(a.isApprox(b, 1e-9)) << a.matrix() << "\n vs\n" << b.matrix();
 }
 
+bag::CameraInfoMessage camera_info_of(const PinholeIntrinsics& K) {
+  bag::CameraInfoMessage info;
+  info.width = K.width;
+  info.height = K.height;
+  const double k[9] = {K.fx, 0, K.cx, 0, K.fy, K.cy, 0, 0, 1};
+  std::copy(k, k + 9, info.K);
+  return info;
+}
+
 // Every message of the topic, frames and refusals alike.
 std::vector<BagMessage> messages_of(const fs::path& path, const BagReadOptions& options) {
   std::vector<BagMessage> got;
@@ -151,11 +160,7 @@ TEST_F(BagRead, DepthImagesWithTheirCameraInfo) {
   f32.step = 32;
   f32.data.resize(std::size_t{f32.step} * f32.height);
   std::memcpy(f32.data.data(), metres.data(), f32.data.size());
-  bag::CameraInfoMessage info;
-  info.width = 8;
-  info.height = 6;
-  const double k[9] = {K.fx, 0, K.cx, 0, K.fy, K.cy, 0, 0, 1};
-  std::copy(k, k + 9, info.K);
+  bag::CameraInfoMessage info = camera_info_of(K);
 
   const fs::path path = dir / "depth.bag";
   {
@@ -180,6 +185,60 @@ TEST_F(BagRead, DepthImagesWithTheirCameraInfo) {
     EXPECT_EQ(f.height, 6U);
     expect_near(f.W_T_S, kBase * kMount);
   }
+}
+
+// compressed_depth_image_transport's messages: a 12-byte header (format, depth quantisation A, B)
+// and a 16-bit PNG of millimetres (16UC1) or of quantised inverse depth (32FC1: z = A / (v - B)).
+TEST_F(BagRead, CompressedDepthPng) {
+  std::vector<std::uint16_t> mm(8 * 6);
+  for (std::size_t i = 0; i < mm.size(); ++i) mm[i] = static_cast<std::uint16_t>(i % 7 == 0 ? 0 : 900 + 13 * i);
+  const fs::path png = dir / "d.png";
+  write_depth_png(png, {reinterpret_cast<const std::uint8_t*>(mm.data()), 8, 6, 16, DepthPixel::u16, false});
+  std::ifstream in(png, std::ios::binary);
+  const std::vector<std::uint8_t> png_bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const float A = 2000.0f, B = -50.0f;
+  std::vector<std::uint8_t> config(12, 0);
+  std::memcpy(config.data() + 4, &A, 4);
+  std::memcpy(config.data() + 8, &B, 4);
+
+  bag::CompressedImageMessage u16{stamp(400, 0, "camera_depth_optical_frame"), "16UC1; compressedDepth png", config};
+  u16.data.insert(u16.data.end(), png_bytes.begin(), png_bytes.end());
+  bag::CompressedImageMessage f32 = u16;
+  f32.header = stamp(401, 0, "camera_depth_optical_frame");
+  f32.format = "32FC1; compressedDepth png";
+  bag::CompressedImageMessage jpeg = u16;
+  jpeg.header = stamp(402, 0, "camera_depth_optical_frame");
+  jpeg.format = "16UC1; compressedDepth rvl";
+  const PinholeIntrinsics K{8, 6, 5.0, 5.5, 3.5, 2.5};
+  bag::CameraInfoMessage info = camera_info_of(K);
+  const fs::path path = dir / "compressed.bag";
+  {
+    BagWriter bag(path.string());
+    for (const auto* image : {&u16, &f32, &jpeg}) {
+      write_tf(bag, image->header.sec);
+      info.header = image->header;
+      bag.camera_info("/camera/depth/camera_info", info);
+      bag.compressed_image("/camera/depth/image_raw/compressedDepth", *image);
+    }
+  }
+  BagReadOptions options;
+  options.topic = "/camera/depth/image_raw/compressedDepth";
+  const std::vector<BagMessage> got = messages_of(path, options);
+  ASSERT_EQ(got.size(), 3U);
+  ASSERT_TRUE(got[0].frame) << got[0].refusal;
+  ASSERT_TRUE(got[1].frame) << got[1].refusal;
+  std::vector<float> metres(mm.size());
+  for (std::size_t i = 0; i < mm.size(); ++i) metres[i] = mm[i] == 0 ? NAN : A / (static_cast<float>(mm[i]) - B);
+  expect_same_points(*got[0].frame,
+                     depth_to_frame({reinterpret_cast<const std::uint8_t*>(mm.data()), 8, 6, 16, DepthPixel::u16, false},
+                                    K, 0.001, "want"));
+  expect_same_points(*got[1].frame, depth_to_frame({reinterpret_cast<const std::uint8_t*>(metres.data()), 8, 6, 32,
+                                                    DepthPixel::f32, false},
+                                                   K, 1.0, "want"));
+  expect_near(got[0].frame->W_T_S, kBase * kMount);
+  EXPECT_EQ(got[2].refusal, path.string() + ":/camera/depth/image_raw/compressedDepth@402.000000000: CompressedImage "
+                                            "format '16UC1; compressedDepth rvl' is not read (expected \"16UC1; "
+                                            "compressedDepth png\" or \"32FC1; compressedDepth png\")");
 }
 
 // --- bad input: one message each, naming the bag and what is wrong ---

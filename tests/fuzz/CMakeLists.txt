@@ -4,12 +4,16 @@
 # through the readers, registered as the CTest test fuzz_corpus_replay (no clang needed).
 # With -DCBOSTM_FUZZ=ON and clang: the libFuzzer targets, built with ASan, UBSan and coverage
 # instrumentation (tools/fuzz.sh builds and runs them): fuzz_pcd and fuzz_ply over the frame
-# reader sources, fuzz_site, fuzz_template and fuzz_predictions over those readers' sources.
+# reader sources, fuzz_site, fuzz_template and fuzz_predictions over those readers' sources, and
+# with ROS (CBOSTM_WITH_ROS) fuzz_bag over the bag component's sources.
 set(CBOSTM_FUZZ_FRAME_TARGETS pcd ply)
 set(CBOSTM_FUZZ_FILE_TARGETS site template predictions)
 set(CBOSTM_FUZZ_TARGETS ${CBOSTM_FUZZ_FRAME_TARGETS} ${CBOSTM_FUZZ_FILE_TARGETS})
+if(CBOSTM_WITH_ROS)
+  list(APPEND CBOSTM_FUZZ_TARGETS bag)
+endif()
 
-add_executable(replay_corpus replay_corpus.cpp fuzz_input.cpp fuzz_file_input.cpp)
+add_executable(replay_corpus replay_corpus.cpp fuzz_input.cpp fuzz_file_input.cpp fuzz_bag_input.cpp)
 target_link_libraries(replay_corpus PRIVATE cbostm::cbostm)
 cbostm_target_options(replay_corpus)
 set(replay_dirs)
@@ -47,8 +51,24 @@ if(CBOSTM_FUZZ)
   target_link_options(cbostm_file_readers_fuzz PUBLIC -fsanitize=address,undefined)
   target_link_libraries(cbostm_file_readers_fuzz PUBLIC Eigen3::Eigen fmt::fmt yaml-cpp)
   cbostm_target_options(cbostm_file_readers_fuzz)
+  if(CBOSTM_WITH_ROS)
+    # The bag component's sources over the instrumented frame readers; rosbag_storage and tf2 are
+    # Debian's (not instrumented), their exceptions are what the target checks are all caught.
+    file(GLOB bag_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/bag/*.cpp)
+    list(FILTER bag_sources EXCLUDE REGEX "ros_bag_unavailable\\.cpp$")
+    add_library(cbostm_bag_fuzz STATIC ${bag_sources})
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/src/bag/ros_bag_file.cpp TARGET_DIRECTORY cbostm_bag_fuzz
+                                PROPERTIES COMPILE_OPTIONS "-std=c++17")
+    target_compile_options(cbostm_bag_fuzz PRIVATE -fsanitize=fuzzer-no-link)
+    target_link_libraries(cbostm_bag_fuzz PUBLIC cbostm_readers_fuzz cbostm_ros_bag)
+    cbostm_target_options(cbostm_bag_fuzz)
+  endif()
   foreach(t ${CBOSTM_FUZZ_TARGETS})
-    if(t IN_LIST CBOSTM_FUZZ_FRAME_TARGETS)
+    if(t STREQUAL "bag")
+      add_executable(fuzz_bag fuzz_reader.cpp fuzz_input.cpp fuzz_bag_input.cpp)
+      target_compile_definitions(fuzz_bag PRIVATE CBOSTM_FUZZ_FORMAT="bag" CBOSTM_FUZZ_FRAME=0 CBOSTM_FUZZ_BAG=1)
+      target_link_libraries(fuzz_bag PRIVATE cbostm_bag_fuzz)
+    elseif(t IN_LIST CBOSTM_FUZZ_FRAME_TARGETS)
       add_executable(fuzz_${t} fuzz_reader.cpp fuzz_input.cpp)
       target_compile_definitions(fuzz_${t} PRIVATE CBOSTM_FUZZ_FORMAT="${t}" CBOSTM_FUZZ_FRAME=1)
       target_link_libraries(fuzz_${t} PRIVATE cbostm_readers_fuzz)

@@ -7,7 +7,6 @@
 #include <cstdlib>
 
 namespace cbostm::fuzz {
-namespace {
 
 // Limits small enough that a fuzzer's short input claiming a huge cloud is refused quickly, as a
 // real one is by the default limits; the checks exercised are the same.
@@ -18,24 +17,25 @@ ReadLimits fuzz_limits() {
   return l;
 }
 
-}  // namespace
+void check_frame(const Frame& f) {
+  // What every caller relies on: the shape matches the points, normals are none or one each.
+  const bool shaped = f.points.size() == std::size_t{f.width} * f.height || (f.points.empty() && f.width == 0);
+  if (!shaped || (!f.normals.empty() && f.normals.size() != f.points.size())) {
+    std::fprintf(stderr, "inconsistent frame: %zu points, %u x %u, %zu normals\n", f.points.size(), f.width, f.height,
+                 f.normals.size());
+    std::abort();
+  }
+  for (const auto& p : f.points) {
+    if (p.array().isNaN().any() && !p.array().isNaN().all()) {
+      std::fprintf(stderr, "a point is NaN in some coordinates only\n");
+      std::abort();
+    }
+  }
+}
 
 void read_frame_input(std::string_view bytes, const std::string& format) {
   try {
-    const Frame f = read_frame_from_bytes(bytes, "input." + format, fuzz_limits());
-    // What every caller relies on: the shape matches the points, normals are none or one each.
-    const bool shaped = f.points.size() == std::size_t{f.width} * f.height || (f.points.empty() && f.width == 0);
-    if (!shaped || (!f.normals.empty() && f.normals.size() != f.points.size())) {
-      std::fprintf(stderr, "inconsistent frame: %zu points, %u x %u, %zu normals\n", f.points.size(), f.width,
-                   f.height, f.normals.size());
-      std::abort();
-    }
-    for (const auto& p : f.points) {
-      if (p.array().isNaN().any() && !p.array().isNaN().all()) {
-        std::fprintf(stderr, "a point is NaN in some coordinates only\n");
-        std::abort();
-      }
-    }
+    check_frame(read_frame_from_bytes(bytes, "input." + format, fuzz_limits()));
   } catch (const Error&) {
     // A clean refusal is a correct answer.
   }

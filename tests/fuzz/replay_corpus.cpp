@@ -1,5 +1,5 @@
 // Replays corpus files through the readers: replay_corpus FORMAT DIR [DIR...] [FORMAT DIR...],
-// FORMAT one of pcd ply site template predictions.
+// FORMAT one of pcd ply site template predictions bag.
 // Every file must give a frame or a cbostm::Error; a crash or any other exception fails the run.
 // Prints each file's name before reading it, so a crash names the file that caused it.
 #include "fuzz_input.hpp"
@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   std::size_t total = 0;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (arg == "pcd" || arg == "ply" || arg == "site" || arg == "template" || arg == "predictions") {
+    if (arg == "pcd" || arg == "ply" || arg == "site" || arg == "template" || arg == "predictions" || arg == "bag") {
       format = arg;
       continue;
     }
@@ -40,7 +40,9 @@ int main(int argc, char** argv) {
       std::printf("  %s\n", p.filename().string().c_str());
       std::fflush(stdout);
       try {
-        if (cbostm::fuzz::is_frame_format(format)) {
+        if (format == "bag") {
+          cbostm::fuzz::read_bag_input(bytes);
+        } else if (cbostm::fuzz::is_frame_format(format)) {
           cbostm::fuzz::read_frame_input(bytes, format);
         } else {
           cbostm::fuzz::read_file_input(bytes, format);

@@ -11,6 +11,8 @@ add_executable(cboscan
   map_command.cpp
   peers_command.cpp
   cli_common.cpp
+  bag_input.cpp
+  bag_command.cpp
 )
 target_link_libraries(cboscan PRIVATE cbostm::cbostm CLI11::CLI11 fmt::fmt)
 cbostm_target_options(cboscan)

@@ -1,7 +1,9 @@
 // cboscan classify: the state of each object in view, per frame.
+#include "bag_input.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
+#include <cbostm/bag/bag_frames.hpp>
 #include <cbostm/core/error.hpp>
 #include <cbostm/core/rotation.hpp>
 #include <cbostm/inspector.hpp>
@@ -21,6 +23,7 @@ struct ClassifyOptions {
   std::string object;
   bool json = false;
   SensorPoseOptions pose;
+  BagInputOptions bag;
 };
 
 void print_text(const std::string& file, const cbostm::ObjectInspection& o) {
@@ -49,21 +52,44 @@ void run(const ClassifyOptions& o) {
   if (!o.object.empty()) options.object = o.object;
   if (inspector.template_count() == 0)
     throw cbostm::Error(fmt::format("{}: no templates; record some with `cboscan record`", store.dir().string()));
-  for (const auto& path : expand_frame_paths(o.files)) {
-    const cbostm::Frame frame = cbostm::read_frame(path);
+  const auto classify = [&](const cbostm::Frame& frame, const std::string& name) {
     const cbostm::FrameInspection r = inspector.inspect(frame, o.pose.W_T_S(site, frame), options);
     if (!r.ok()) {
       if (r.status == cbostm::FrameInspection::Status::no_templates) throw cbostm::Error(r.message);
-      fmt::print(stderr, "cboscan: {}: no object with templates in view\n", path.string());
+      fmt::print(stderr, "cboscan: {}: no object with templates in view\n", name);
     }
     for (const auto& obj : r.objects) {
       if (o.json) {
-        fmt::print("{}\n", cbostm::inspection_json(obj, path.string()));
+        fmt::print("{}\n", cbostm::inspection_json(obj, name));
         continue;
       }
-      if (obj.pose_missing()) fmt::print(stderr, "cboscan: {}: {}: no pose: {}\n", path.string(), obj.object_id(), obj.pose_reason);
-      print_text(path.string(), obj);
+      if (obj.pose_missing()) fmt::print(stderr, "cboscan: {}: {}: no pose: {}\n", name, obj.object_id(), obj.pose_reason);
+      print_text(name, obj);
     }
+  };
+  const std::vector<std::filesystem::path> paths = expand_frame_paths(o.files);
+  // A bag with a message that cannot be a frame (no TF at its stamp, not a depth encoding) is
+  // refused before anything is printed.
+  for (const auto& path : paths)
+    if (cbostm::is_bag_file(path)) {
+      const cbostm::BagReader bag(path);
+      bag.read(o.bag.read_options(bag, site), [](cbostm::BagMessage&& m) {
+        if (!m.frame) throw cbostm::Error(m.refusal);
+        return true;
+      });
+    }
+  for (const auto& path : paths) {
+    if (!cbostm::is_bag_file(path)) {
+      classify(cbostm::read_frame(path), path.string());
+      continue;
+    }
+    // Every message of the topic, each named FILE.bag:/topic@stamp.
+    const cbostm::BagReader bag(path);
+    bag.read(o.bag.read_options(bag, site), [&](cbostm::BagMessage&& m) {
+      if (const std::string note = tf_offset_note(m); !note.empty()) fmt::print(stderr, "cboscan: {}\n", note);
+      classify(*m.frame, m.name);
+      return true;
+    });
   }
 }
 
@@ -72,12 +98,13 @@ void run(const ClassifyOptions& o) {
 void add_classify_command(CLI::App& app) {
   auto opts = std::make_shared<ClassifyOptions>();
   CLI::App* cmd = app.add_subcommand("classify", "Classify the objects of the site in depth frames");
-  cmd->add_option("files", opts->files, "Frames (.pcd, .ply) or directories of frames")->required();
+  cmd->add_option("files", opts->files, "Frames (.pcd, .ply), directories of frames, or ROS bags (.bag)")->required();
   cmd->add_option("--site", opts->site, "Site file (YAML)")->required();
   cmd->add_option("--templates", opts->templates, "Template store directory (default: templates/ beside the site file)");
   cmd->add_option("--object", opts->object, "Classify only this object, even if the frame barely shows it");
   cmd->add_flag("--json", opts->json, "One JSON object per line and object");
   opts->pose.add_to(*cmd);
+  opts->bag.add_to(*cmd);
   cmd->callback([opts] { run(*opts); });
 }
 

@@ -13,5 +13,6 @@ void add_synth_command(CLI::App& app);
 void add_patrol_command(CLI::App& app);
 void add_map_command(CLI::App& app);
 void add_peers_command(CLI::App& app);
+void add_bag_command(CLI::App& app);
 
 }  // namespace cboscan

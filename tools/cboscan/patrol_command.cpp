@@ -1,8 +1,10 @@
 // cboscan patrol: classify each frame of a patrol as it comes, keep the semantic map, and print the
 // alerts it raises and clears as JSON lines (docs/patrol.md).
+#include "bag_input.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
+#include <cbostm/bag/bag_frames.hpp>
 #include <cbostm/core/error.hpp>
 #include <cbostm/map/map_export.hpp>
 #include <cbostm/map/patrol_runner.hpp>
@@ -34,6 +36,7 @@ struct PatrolOptions {
   double idle_exit = 0.0;
   std::string on_alert;
   bool quiet = false;
+  BagInputOptions bag;
 };
 
 std::atomic<bool> g_stop{false};
@@ -63,18 +66,20 @@ class Loop {
   }
 
   void frame(const cbostm::PatrolFrameInfo& info) {
-    if (runner_.refresh_templates()) {
-      if (!o_.quiet) fmt::print(stderr, "cboscan: patrol: templates reloaded: {} in {}\n", store_.all().size(),
-                                cbostm::one_line(store_.dir().string()));
-      report_store_problems();
-      report_scoring();
+    refresh();
+    report(runner_.process(info), info.path.string());
+  }
+
+  // A message of a rosbag: a frame with its pose from the bag's TF, or a refusal recorded as skipped.
+  void message(cbostm::BagMessage&& m) {
+    refresh();
+    if (!m.frame) {
+      count(runner_.skip(m.name, m.stamp, m.refusal), m.name);
+      return;
     }
-    const cbostm::PatrolOutcome r = runner_.process(info);
-    count(r, info.path);
-    if (!o_.quiet)
-      for (const auto& why : r.no_pose)
-        fmt::print(stderr, "cboscan: patrol: {}\n", cbostm::one_line(info.path.string() + ": " + why));
-    for (const auto& e : r.events) emit(e, info.path.string());
+    if (const std::string note = tf_offset_note(m); !note.empty() && !o_.quiet)
+      fmt::print(stderr, "cboscan: patrol: {}\n", cbostm::one_line(note));
+    report(runner_.process_frame(m.name, m.stamp, o_.robot, *m.frame, m.frame->W_T_S), m.name);
   }
 
   void refused(const std::filesystem::path& path, const std::string& reason) {
@@ -86,6 +91,22 @@ class Loop {
   [[nodiscard]] const Totals& totals() const { return totals_; }
 
  private:
+  void refresh() {
+    if (runner_.refresh_templates()) {
+      if (!o_.quiet) fmt::print(stderr, "cboscan: patrol: templates reloaded: {} in {}\n", store_.all().size(),
+                                cbostm::one_line(store_.dir().string()));
+      report_store_problems();
+      report_scoring();
+    }
+  }
+
+  void report(const cbostm::PatrolOutcome& r, const std::string& shown) {
+    count(r, shown);
+    if (!o_.quiet)
+      for (const auto& why : r.no_pose) fmt::print(stderr, "cboscan: patrol: {}\n", cbostm::one_line(shown + ": " + why));
+    for (const auto& e : r.events) emit(e, shown);
+  }
+
   void count(const cbostm::PatrolOutcome& r, const std::filesystem::path& path) {
     switch (r.status) {
       case cbostm::PatrolOutcome::Status::processed: ++totals_.processed; break;
@@ -193,13 +214,35 @@ void run(const PatrolOptions& o) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const auto t0 = std::chrono::steady_clock::now();
-  if (!o.inputs.empty()) {
-    const auto list = cbostm::list_patrol_frames({o.inputs.begin(), o.inputs.end()});
-    if (list.frames.empty() && list.refused.empty()) throw cbostm::Error("patrol: no .pcd or .ply frames in the inputs");
+  std::vector<std::filesystem::path> frame_inputs, bags;
+  for (const auto& in : o.inputs) (cbostm::is_bag_file(in) ? bags : frame_inputs).emplace_back(in);
+  if (!frame_inputs.empty()) {
+    const auto list = cbostm::list_patrol_frames(frame_inputs);
+    if (list.frames.empty() && list.refused.empty() && bags.empty())
+      throw cbostm::Error("patrol: no .pcd or .ply frames in the inputs");
     for (const auto& [path, reason] : list.refused) loop.refused(path, reason);
     for (const auto& f : list.frames) {
       if (g_stop) break;
       loop.frame(f);
+    }
+  }
+  for (const auto& path : bags) {
+    if (g_stop) break;
+    // The map knows a message as /abs/FILE.bag:/topic@stamp. A bag that cannot be read at all is
+    // recorded as refused, as an unreadable frame file is, and the patrol goes on.
+    const auto bag_path = std::filesystem::absolute(path).lexically_normal();
+    bool in_loop = false;  // an error of the patrol itself (the map cannot be written) stops it
+    try {
+      const cbostm::BagReader bag(bag_path);
+      bag.read(o.bag.read_options(bag, site), [&](cbostm::BagMessage&& m) {
+        in_loop = true;
+        loop.message(std::move(m));
+        in_loop = false;
+        return !g_stop;
+      });
+    } catch (const cbostm::Error& e) {
+      if (in_loop) throw;
+      loop.refused(bag_path, e.what());
     }
   }
   if (!o.watch.empty() && !g_stop) watch(o, loop);
@@ -222,8 +265,10 @@ void add_patrol_command(CLI::App& app) {
       "Frames are taken in time order. A frame's time is its sidecar's `stamp:` (NAME.truth.yaml or NAME.yaml),\n"
       "else a time in its file name (frame_20121214T142255.814212.pcd, r1_1765540800.250.pcd), else its mtime.\n"
       "Its robot is the sidecar's `robot:`, else --robot. Alerts go to stdout as JSON lines; the log to stderr.\n"
-      "A frame already in the map is skipped, so a patrol can be restarted on the same inputs (docs/patrol.md).");
-  cmd->add_option("inputs", o->inputs, "Frames (.pcd, .ply) or directories of frames");
+      "A frame already in the map is skipped, so a patrol can be restarted on the same inputs (docs/patrol.md).\n"
+      "A ROS bag (.bag) gives every message of --topic, its pose from the bag's TF in the site's world_frame;\n"
+      "a message without one is recorded as skipped (docs/file-formats.md).");
+  cmd->add_option("inputs", o->inputs, "Frames (.pcd, .ply), directories of frames, or ROS bags (.bag)");
   cmd->add_option("--site", o->site, "Site file (YAML)")->required();
   cmd->add_option("--map", o->map, "Semantic map (SQLite database; created if missing)")->required();
   cmd->add_option("--templates", o->templates,
@@ -240,6 +285,7 @@ void add_patrol_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--on-alert", o->on_alert, "Shell command run for each alert event, with its JSON line on stdin");
   cmd->add_flag("--quiet", o->quiet, "Log only skipped frames and refused templates");
+  o->bag.add_to(*cmd);
   cmd->callback([o] { run(*o); });
 }
 

@@ -2,8 +2,9 @@
 // Frames out of ROS 1 bags (format 2.0, read by Debian's rosbag_storage): each message of one topic
 // as a cbostm::Frame, its sensor pose W_T_S looked up in the bag's own /tf and /tf_static at the
 // message's stamp. Topic types: sensor_msgs/PointCloud2 (float32 or float64 x, y, z at any offset;
-// organised or not; either byte order) and sensor_msgs/Image depth (16UC1 in millimetres, 32FC1
-// in metres) with its sensor_msgs/CameraInfo. Nothing of ROS shows here (docs/file-formats.md).
+// organised or not; either byte order), sensor_msgs/Image depth (16UC1 in millimetres, 32FC1 in
+// metres) and sensor_msgs/CompressedImage compressedDepth (PNG), the images with their
+// sensor_msgs/CameraInfo. Nothing of ROS shows here (docs/file-formats.md).
 #include <cbostm/core/frame.hpp>
 #include <cbostm/io/frame_io.hpp>
 
@@ -26,7 +27,9 @@ struct BagTopic {
 struct BagReadOptions {
   std::string topic;                // required
   std::string world_frame = "map";  // W: the TF frame the sensor's pose is wanted in (site file `world_frame`)
-  std::string camera_info_topic;    // for an Image topic; empty = <namespace>/camera_info beside it
+  // For an image topic; empty = <namespace>/camera_info beside it (/ns/image_raw, or
+  // /ns/image_raw/compressedDepth -> /ns/camera_info).
+  std::string camera_info_topic;
   // [s] When TF has no transform at a message's stamp (tf2 interpolates, never extrapolates), take
   // it at the nearest /tf stamp within this much; 0 = only at the stamp. For bags recorded with a
   // few seconds of TF missing around a message.

@@ -57,6 +57,11 @@ class PatrolRunner {
   // classifier failure of any kind): the frame is recorded as skipped with the reason. Throws
   // cbostm::Error when the map cannot be written.
   PatrolOutcome process(const PatrolFrameInfo& frame);
+  // A frame already read (a rosbag message, cbostm::BagReader) with its sensor pose; `name` is what
+  // the map knows it by ("/abs/X.bag:/topic@stamp"). As process(): skipped if the map has it, never
+  // throws for bad input.
+  PatrolOutcome process_frame(const std::string& name, double stamp, const std::string& robot, const Frame& frame,
+                              const Eigen::Isometry3d& W_T_S);
   // Records a frame refused before it could be read (e.g. a malformed sidecar).
   PatrolOutcome skip(const std::filesystem::path& frame, double stamp, const std::string& reason);
 
@@ -65,6 +70,9 @@ class PatrolRunner {
   [[nodiscard]] const SiteClassifier& classifier() const { return inspector_.classifier(); }
 
  private:
+  // Inspects a frame read by process() or given to process_frame(), and commits its results.
+  PatrolOutcome inspect_and_commit(const std::string& key, const PatrolFrameInfo& info, const std::string& robot,
+                                   const Frame& frame, const Eigen::Isometry3d& W_T_S, const std::string& attempt);
   void restore_tracks();  // the detector as the map has it (at start, and after a failed commit)
   // Reads the reference clouds of the templates (each once per process and file version) when the
   // templates are loaded, not per frame, the attempt counted in the map; one the process died on kMaxAttempts times, or
