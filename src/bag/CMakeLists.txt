@@ -3,7 +3,8 @@
 # ros_bag_file.cpp alone, when CBOSTM_WITH_ROS is on; without it the component says so when asked
 # to open a bag.
 cbostm_add_component(bag
-  SOURCES bag_reader.cpp bag_message_name.cpp point_cloud2.cpp depth_image_message.cpp compressed_depth.cpp
+  SOURCES bag_reader.cpp bag_record_check.cpp bag_message_name.cpp point_cloud2.cpp depth_image_message.cpp
+          compressed_depth.cpp
   PUBLIC cbostm::io
   PRIVATE fmt::fmt)
 if(CBOSTM_WITH_ROS)

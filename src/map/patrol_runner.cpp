@@ -160,12 +160,13 @@ PatrolOutcome PatrolRunner::process(const PatrolFrameInfo& info) {
 
 PatrolOutcome PatrolRunner::process_frame(const std::string& name, double stamp, const std::string& robot,
                                           const Frame& frame, const Eigen::Isometry3d& W_T_S) {
-  if (map_.has_frame(name, stamp)) {
+  const std::string key = patrol_frame_key(name);  // as skip() records it
+  if (map_.has_frame(key, stamp)) {
     PatrolOutcome out;
     out.status = PatrolOutcome::Status::already_in_map;
     return out;
   }
-  const std::string attempt = frame_attempt_subject(name, stamp);
+  const std::string attempt = frame_attempt_subject(key, stamp);
   if (const int died = map_.attempts(attempt); died >= kMaxAttempts)
     return skip(name, stamp,
                 fmt::format("{}: refused: the process died while classifying it {} times", name, died));
@@ -174,7 +175,7 @@ PatrolOutcome PatrolRunner::process_frame(const std::string& name, double stamp,
   info.path = name;
   info.stamp = stamp;
   info.robot = robot;
-  return inspect_and_commit(name, info, robot, frame, W_T_S, attempt);
+  return inspect_and_commit(key, info, robot, frame, W_T_S, attempt);
 }
 
 PatrolOutcome PatrolRunner::inspect_and_commit(const std::string& key, const PatrolFrameInfo& info,

@@ -288,6 +288,15 @@ TEST_F(BagRead, TruncatedMissingAndNotABag) {
     EXPECT_THAT(error_of([&] { (void)BagReader(cut).read_frames(options); }),
                 HasSubstr(cut.string() + ": not a readable ROS bag: "));
   }
+  // A header field claiming more bytes than its header holds (rosbag_storage would read past its
+  // buffer): the first field of the bag header record, after the version line and the header length.
+  std::string lying = bytes;
+  const std::uint32_t huge = 100000;
+  std::memcpy(lying.data() + 13 + 4, &huge, 4);
+  const fs::path corrupt = dir / "corrupt.bag";
+  std::ofstream(corrupt, std::ios::binary) << lying;
+  EXPECT_THAT(error_of([&] { (void)BagReader(corrupt); }),
+              HasSubstr(corrupt.string() + ": not a readable ROS bag: a header field at byte 17 claims 100000 bytes"));
   const fs::path text = dir / "notes.bag";
   std::ofstream(text) << "not a bag\n";
   EXPECT_THAT(error_of([&] { (void)BagReader(text); }), HasSubstr(text.string() + ": not a readable ROS bag: "));

@@ -36,7 +36,8 @@ if(CBOSTM_FUZZ)
   target_compile_features(cbostm_readers_fuzz PUBLIC cxx_std_20)
   target_compile_options(cbostm_readers_fuzz PUBLIC ${sanitize} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(cbostm_readers_fuzz PUBLIC -fsanitize=address,undefined)
-  target_link_libraries(cbostm_readers_fuzz PUBLIC Eigen3::Eigen fmt::fmt)
+  # PNG and TIFF: the depth image readers (src/io/png_read.cpp, tiff_read.cpp) are among the sources.
+  target_link_libraries(cbostm_readers_fuzz PUBLIC Eigen3::Eigen fmt::fmt PNG::PNG TIFF::TIFF)
   cbostm_target_options(cbostm_readers_fuzz)
   cbostm_link_pcl(cbostm_readers_fuzz)
   # The site, template and predictions readers with what they call, instrumented the same way.
