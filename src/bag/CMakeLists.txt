@@ -4,7 +4,7 @@
 # to open a bag.
 cbostm_add_component(bag
   SOURCES bag_reader.cpp bag_record_check.cpp bag_message_name.cpp point_cloud2.cpp depth_image_message.cpp
-          compressed_depth.cpp
+          compressed_depth.cpp serialized_lengths.cpp
   PUBLIC cbostm::io
   PRIVATE fmt::fmt)
 if(CBOSTM_WITH_ROS)

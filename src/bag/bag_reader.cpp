@@ -135,8 +135,11 @@ void BagReader::read(const BagReadOptions& options, const std::function<bool(Bag
       out.refusal = raw.too_big ? fmt::format("{}: a message of {} bytes, beyond the limit of {} bytes of data (raise "
                                               "ReadLimits::max_data_bytes or CBOSTM_READ_MAX_DATA_BYTES)",
                                               out.name, raw.bytes, options.limits.max_data_bytes)
-                                : fmt::format("{}: a {} message that does not decode as one (its definition differs)",
-                                              out.name, io::display_name(raw.type));
+                    : !raw.lengths_fit
+                        ? fmt::format("{}: a {} message whose strings or arrays claim more bytes than it holds",
+                                      out.name, io::display_name(raw.type))
+                        : fmt::format("{}: a {} message that does not decode as one (its definition differs)",
+                                      out.name, io::display_name(raw.type));
       return on_message(std::move(out));
     }
     out.name = bag::message_name(bag_name, options.topic, header);

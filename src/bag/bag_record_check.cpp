@@ -8,6 +8,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <string_view>
 #include <vector>
 
@@ -15,8 +16,11 @@ namespace cbostm::bag {
 namespace {
 
 constexpr std::string_view kVersionLine = "#ROSBAG V2.0\n";
+constexpr std::uint8_t kOpIndexData = 0x04;
 constexpr std::uint8_t kOpChunk = 0x05;
+constexpr std::uint8_t kOpChunkInfo = 0x06;
 constexpr std::uint8_t kOpConnection = 0x07;
+constexpr std::uint64_t kIndexEntryBytes = 12;  // index data version 1: u32 sec, u32 nsec, u32 offset
 
 std::uint32_t u32_at(const std::uint8_t* p) {
   return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
@@ -27,7 +31,16 @@ struct HeaderFields {
   std::uint8_t op = 0;
   bool has_op = false;
   std::string compression;
+  std::uint64_t size = 0;       // a chunk's uncompressed size
+  std::uint64_t chunk_pos = 0;  // a chunk info's chunk
 };
+
+// A little-endian integer field value of 4 or 8 bytes.
+std::uint64_t integer_of(std::string_view value) {
+  std::uint64_t v = 0;
+  for (std::size_t i = 0; i < value.size() && i < 8; ++i) v |= std::uint64_t{static_cast<std::uint8_t>(value[i])} << (8 * i);
+  return v;
+}
 
 // A record header (or a connection record's data): fields of [u32 length]["name=value"], each
 // within the header. Returns the fields the check needs.
@@ -52,6 +65,8 @@ HeaderFields check_fields(const std::uint8_t* p, std::uint64_t size, const std::
       out.has_op = true;
     }
     if (key == "compression") out.compression = std::string(value);
+    if (key == "size") out.size = integer_of(value);
+    if (key == "chunk_pos") out.chunk_pos = integer_of(value);
     at += length;
   }
   return out;
@@ -71,16 +86,45 @@ std::uint32_t length_in(const std::vector<std::uint8_t>& bytes, std::uint64_t& a
 }
 
 // Records [u32 header length][header][u32 data length][data] one after another in `bytes`
-// (a chunk's records); a connection record's data is a header too.
-void check_records_in(const std::vector<std::uint8_t>& bytes, const std::string& name, std::uint64_t offset) {
+// (a chunk's records); a connection record's data is a header too. Returns where each starts.
+std::set<std::uint64_t> check_records_in(const std::vector<std::uint8_t>& bytes, const std::string& name,
+                                         std::uint64_t offset) {
+  std::set<std::uint64_t> starts;
   std::uint64_t at = 0;
   while (at < bytes.size()) {
+    starts.insert(at);
     const std::uint32_t header_length = length_in(bytes, at, name, offset);
     const HeaderFields header = check_fields(bytes.data() + at, header_length, name, offset + at);
     at += header_length;
     const std::uint32_t data_length = length_in(bytes, at, name, offset);
     if (header.op == kOpConnection) (void)check_fields(bytes.data() + at, data_length, name, offset + at);
     at += data_length;
+  }
+  return starts;
+}
+
+// The records of the chunk last read, which the index data records after it point into.
+struct LastChunk {
+  bool seen = false;
+  std::uint64_t size = 0;               // uncompressed
+  bool uncompressed = false;
+  std::set<std::uint64_t> record_starts;  // when uncompressed
+};
+
+// Index data: entries of (time, offset of a message record in the last chunk); rosbag reads a
+// record header at each offset without checking it.
+void check_index(const std::vector<std::uint8_t>& data, const LastChunk& chunk, const std::string& name,
+                 std::uint64_t offset) {
+  if (!chunk.seen) throw Error(fmt::format("{}: not a readable ROS bag: index data at byte {} before any chunk", name, offset));
+  if (data.size() % kIndexEntryBytes != 0)
+    throw Error(fmt::format("{}: not a readable ROS bag: index data at byte {} is not whole entries", name, offset));
+  for (std::size_t e = 0; e < data.size(); e += kIndexEntryBytes) {
+    const std::uint32_t at = u32_at(data.data() + e + 8);
+    const bool inside = chunk.uncompressed ? chunk.record_starts.count(at) > 0 : at + std::uint64_t{8} <= chunk.size;
+    if (!inside)
+      throw Error(fmt::format("{}: not a readable ROS bag: index data at byte {} points at {}, not a record of its "
+                              "chunk",
+                              name, offset + e, at));
   }
 }
 
@@ -98,6 +142,8 @@ void check_bag_records(const std::filesystem::path& path, const std::string& nam
                             io::quote_value(kVersionLine.substr(0, kVersionLine.size() - 1))));
   std::uint64_t at = kVersionLine.size();
   std::vector<std::uint8_t> buffer;
+  std::set<std::uint64_t> chunk_positions;
+  LastChunk chunk;
   const auto read_length = [&](std::uint64_t record) {
     std::uint8_t b[4];
     if (file_size - at < 4 || !in.read(reinterpret_cast<char*>(b), 4))
@@ -123,11 +169,23 @@ void check_bag_records(const std::filesystem::path& path, const std::string& nam
     // Uncompressed chunks hold records rosbag parses the same way; compressed ones (bz2, lz4) are
     // checked by their decompressor's own bounds, their records not here.
     const bool inner = header.op == kOpChunk && header.compression == "none";
-    if (inner || header.op == kOpConnection) {
+    if (header.op == kOpChunk) {
+      chunk_positions.insert(record);
+      chunk = LastChunk{true, header.size, inner, {}};
+      if (inner && header.size != data_length)
+        throw Error(fmt::format("{}: not a readable ROS bag: the chunk at byte {} says {} bytes and holds {}", name,
+                                record, header.size, data_length));
+    }
+    if (header.op == kOpChunkInfo && chunk_positions.count(header.chunk_pos) == 0)
+      throw Error(fmt::format("{}: not a readable ROS bag: chunk info at byte {} names a chunk at byte {}, where there "
+                              "is none",
+                              name, record, header.chunk_pos));
+    if (inner || header.op == kOpConnection || header.op == kOpIndexData) {
       buffer.resize(data_length);
       if (!in.read(reinterpret_cast<char*>(buffer.data()), data_length))
         throw Error(fmt::format("{}: not a readable ROS bag: cannot read the record at byte {}", name, record));
-      if (inner) check_records_in(buffer, name, at);
+      if (inner) chunk.record_starts = check_records_in(buffer, name, at);
+      else if (header.op == kOpIndexData) check_index(buffer, chunk, name, at);
       else (void)check_fields(buffer.data(), data_length, name, at);
     } else {
       in.seekg(data_length, std::ios::cur);

@@ -2,6 +2,8 @@
 // std::allocator<void>::rebind, which C++20 removed.
 #include "bag/ros_bag_file.hpp"
 
+#include "bag/serialized_lengths.hpp"
+
 #include <cbostm/bag/bag_frames.hpp>
 #include <cbostm/core/error.hpp>
 
@@ -33,6 +35,22 @@ std::string beyond_tolerance(double tolerance) {
   std::ostringstream out;
   out << "; nor any within the tolerance of " << tolerance << " s";
   return out.str();
+}
+
+// The message's serialized bytes hold every length they claim (serialized_lengths.hpp).
+bool lengths_fit(const rosbag::MessageInstance& m, SerializedType type) {
+  std::vector<std::uint8_t> bytes(m.size());
+  ros::serialization::OStream out(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+  m.write(out);
+  return serialized_lengths_fit(bytes.data(), bytes.size(), type);
+}
+
+// The message as T when its definition is T's and its lengths fit its bytes; else null.
+template <typename T>
+boost::shared_ptr<T> decode(const rosbag::MessageInstance& m, SerializedType type, bool& lengths_ok) {
+  if (m.getMD5Sum() != ros::message_traits::MD5Sum<T>::value()) return nullptr;
+  lengths_ok = lengths_fit(m, type);
+  return lengths_ok ? m.instantiate<T>() : nullptr;
 }
 
 // tf2 takes frame ids without the leading '/' that ROS 1 bags often carry ("/ground").
@@ -89,7 +107,9 @@ struct RosBagFile::Impl {
     rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
     for (const rosbag::MessageInstance& m : view) {
       // tf/tfMessage (older bags) has the same definition and MD5 as tf2_msgs/TFMessage.
-      const auto msg = m.instantiate<tf2_msgs::TFMessage>();
+      bool lengths_ok = true;
+      const auto msg = decode<tf2_msgs::TFMessage>(m, SerializedType::tf_message, lengths_ok);
+      if (!lengths_ok) fail("a message on " + m.getTopic() + " claims more bytes than it holds");
       if (!msg) continue;
       const bool is_static = m.getTopic() == "/tf_static";
       for (const auto& t : msg->transforms) {
@@ -171,20 +191,22 @@ void RosBagFile::for_each(const std::string& topic, std::uint64_t max_bytes,
       out.record_time = m.getTime().toSec();
       out.bytes = m.size();
       out.too_big = out.bytes > max_bytes;
-      if (!out.too_big && out.type == "sensor_msgs/PointCloud2") {
-        if (const auto msg = m.instantiate<sensor_msgs::PointCloud2>()) {
+      if (out.too_big) {
+        // Not decoded: refused by the caller.
+      } else if (out.type == "sensor_msgs/PointCloud2") {
+        if (const auto msg = decode<sensor_msgs::PointCloud2>(m, SerializedType::point_cloud2, out.lengths_fit)) {
           out.kind = RawMessage::Kind::cloud;
           out.cloud.header = header_of(msg->header, m.getTime());
           copy(*msg, out.cloud);
         }
-      } else if (!out.too_big && out.type == "sensor_msgs/Image") {
-        if (const auto msg = m.instantiate<sensor_msgs::Image>()) {
+      } else if (out.type == "sensor_msgs/Image") {
+        if (const auto msg = decode<sensor_msgs::Image>(m, SerializedType::image, out.lengths_fit)) {
           out.kind = RawMessage::Kind::image;
           out.image.header = header_of(msg->header, m.getTime());
           copy(*msg, out.image);
         }
-      } else if (!out.too_big && out.type == "sensor_msgs/CompressedImage") {
-        if (const auto msg = m.instantiate<sensor_msgs::CompressedImage>()) {
+      } else if (out.type == "sensor_msgs/CompressedImage") {
+        if (const auto msg = decode<sensor_msgs::CompressedImage>(m, SerializedType::compressed_image, out.lengths_fit)) {
           out.kind = RawMessage::Kind::compressed;
           out.compressed.header = header_of(msg->header, m.getTime());
           out.compressed.format = msg->format;
@@ -208,7 +230,8 @@ std::vector<CameraInfoMessage> RosBagFile::camera_infos(const std::string& topic
   try {
     rosbag::View view(impl_->bag, rosbag::TopicQuery(topic));
     for (const rosbag::MessageInstance& m : view) {
-      const auto msg = m.instantiate<sensor_msgs::CameraInfo>();
+      bool lengths_ok = true;
+      const auto msg = m.size() > (1u << 20) ? nullptr : decode<sensor_msgs::CameraInfo>(m, SerializedType::camera_info, lengths_ok);
       if (!msg) continue;
       CameraInfoMessage info;
       info.header = header_of(msg->header, m.getTime());

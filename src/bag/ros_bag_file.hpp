@@ -29,6 +29,7 @@ struct RawMessage {
   double record_time = 0.0;   // when the bag recorded it
   std::uint64_t bytes = 0;    // serialized size
   bool too_big = false;       // bytes beyond the caller's limit: not decoded
+  bool lengths_fit = true;    // false: a string or array claims more bytes than the message has; not decoded
   CloudMessage cloud;         // kind == cloud
   ImageMessage image;         // kind == image
   CompressedImageMessage compressed;  // kind == compressed
