@@ -3,7 +3,6 @@
 #include <cbostm/core/error.hpp>
 
 #include "bag/bag_message_name.hpp"
-#include "bag/bag_record_check.hpp"
 #include "bag/compressed_depth.hpp"
 #include "bag/depth_image_message.hpp"
 #include "bag/point_cloud2.hpp"
@@ -61,13 +60,7 @@ const bag::CameraInfoMessage& nearest(const std::vector<bag::CameraInfoMessage>&
 struct BagReader::Impl {
   std::filesystem::path path;
   bag::RosBagFile file;
-  explicit Impl(const std::filesystem::path& p) : path(p), file(checked(p)) {}
-
-  // rosbag_storage trusts the bag's record framing: checked first (bag_record_check.hpp).
-  static std::string checked(const std::filesystem::path& p) {
-    bag::check_bag_records(p, io::display_name(p.string()));
-    return p.string();
-  }
+  explicit Impl(const std::filesystem::path& p) : path(p), file(p.string()) {}
 };
 
 BagReader::BagReader(const std::filesystem::path& bag) {

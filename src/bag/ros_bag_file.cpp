@@ -2,6 +2,7 @@
 // std::allocator<void>::rebind, which C++20 removed.
 #include "bag/ros_bag_file.hpp"
 
+#include "bag/bag_record_check.hpp"
 #include "bag/serialized_lengths.hpp"
 
 #include <cbostm/bag/bag_frames.hpp>
@@ -136,6 +137,8 @@ struct RosBagFile::Impl {
 
 RosBagFile::RosBagFile(const std::string& path) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
+  // rosbag_storage trusts the bag's record framing: checked first (bag_record_check.hpp).
+  check_bag_records(path, path);
   try {
     impl_->bag.open(path, rosbag::bagmode::Read);
     impl_->load_tf();
