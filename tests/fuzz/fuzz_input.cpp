@@ -9,7 +9,6 @@
 #include <cstdlib>
 
 namespace cbostm::fuzz {
-namespace {
 
 // Limits small enough that a fuzzer's short input claiming a huge cloud is refused quickly, as a
 // real one is by the default limits; the checks exercised are the same.
@@ -19,6 +18,24 @@ ReadLimits fuzz_limits() {
   l.max_data_bytes = 64u << 20;
   return l;
 }
+
+void check_frame(const Frame& f) {
+  // What every caller relies on: the shape matches the points, normals are none or one each.
+  const bool shaped = f.points.size() == std::size_t{f.width} * f.height || (f.points.empty() && f.width == 0);
+  if (!shaped || (!f.normals.empty() && f.normals.size() != f.points.size())) {
+    std::fprintf(stderr, "inconsistent frame: %zu points, %u x %u, %zu normals\n", f.points.size(), f.width, f.height,
+                 f.normals.size());
+    std::abort();
+  }
+  for (const auto& p : f.points) {
+    if (p.array().isNaN().any() && !p.array().isNaN().all()) {
+      std::fprintf(stderr, "a point is NaN in some coordinates only\n");
+      std::abort();
+    }
+  }
+}
+
+namespace {
 
 // A depth image through its reader, then back-projected with fixed intrinsics sized to the image
 // (and, for 16-bit images, through the sun and nyu conventions too).
@@ -36,21 +53,8 @@ Frame depth_frame(std::string_view bytes, const std::string& format) {
 
 void read_frame_input(std::string_view bytes, const std::string& format) {
   try {
-    const Frame f = is_depth_format(format) ? depth_frame(bytes, format)
-                                            : read_frame_from_bytes(bytes, "input." + format, fuzz_limits());
-    // What every caller relies on: the shape matches the points, normals are none or one each.
-    const bool shaped = f.points.size() == std::size_t{f.width} * f.height || (f.points.empty() && f.width == 0);
-    if (!shaped || (!f.normals.empty() && f.normals.size() != f.points.size())) {
-      std::fprintf(stderr, "inconsistent frame: %zu points, %u x %u, %zu normals\n", f.points.size(), f.width,
-                   f.height, f.normals.size());
-      std::abort();
-    }
-    for (const auto& p : f.points) {
-      if (p.array().isNaN().any() && !p.array().isNaN().all()) {
-        std::fprintf(stderr, "a point is NaN in some coordinates only\n");
-        std::abort();
-      }
-    }
+    check_frame(is_depth_format(format) ? depth_frame(bytes, format)
+                                        : read_frame_from_bytes(bytes, "input." + format, fuzz_limits()));
   } catch (const Error&) {
     // A clean refusal is a correct answer.
   }

@@ -66,8 +66,9 @@ class PatrolRunner {
   // classifier failure of any kind): the frame is recorded as skipped with the reason. Throws
   // cbostm::Error when the map cannot be written.
   PatrolOutcome process(const PatrolFrameInfo& frame);
-  // A frame already in memory, seen from W_T_S. The same bookkeeping (attempts, skip with the
-  // reason, nothing twice for a key and stamp the map holds) with `info.key` in place of the path.
+  // A frame already in memory (a ROS message, a bag's message: cbostm::BagReader, cbostm_node), seen
+  // from W_T_S. The same bookkeeping (attempts, skip with the reason, nothing twice for a key and
+  // stamp the map holds) with `info.key` in place of the path.
   PatrolOutcome process(const FrameView& frame, const Eigen::Isometry3d& W_T_S, const StreamFrameInfo& info);
   // Records a frame refused before it could be read (e.g. a malformed sidecar).
   PatrolOutcome skip(const std::filesystem::path& frame, double stamp, const std::string& reason);
@@ -78,7 +79,7 @@ class PatrolRunner {
   [[nodiscard]] const SiteClassifier& classifier() const { return inspector_.classifier(); }
 
  private:
-  void restore_tracks();
+  void restore_tracks();  // the detector as the map has it (at start, and after a failed commit)
   PatrolOutcome skip_key(const std::string& key, double stamp, const std::string& reason);
   // What the map records a frame by, however it came.
   struct FrameRecord {
@@ -90,7 +91,7 @@ class PatrolRunner {
     std::string attempt;  // the crash-only subject begun for it
   };
   // Inspects the frame and commits it with its observations and alerts (its attempt ends).
-  PatrolOutcome inspect_and_record(const FrameView& frame, const Eigen::Isometry3d& W_T_S, const FrameRecord& rec);  // the detector as the map has it (at start, and after a failed commit)
+  PatrolOutcome inspect_and_record(const FrameView& frame, const Eigen::Isometry3d& W_T_S, const FrameRecord& rec);
   // Reads the reference clouds of the templates (each once per process and file version) when the
   // templates are loaded, not per frame, the attempt counted in the map; one the process died on kMaxAttempts times, or
   // that cannot be read, is refused for the inspector's poses.
