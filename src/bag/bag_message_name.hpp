@@ -1,7 +1,7 @@
 #pragma once
 // How a bag message is named in messages, output lines and the semantic map:
 // "FILE.bag:/topic@1527240251.981310000" (its header stamp, to the nanosecond).
-#include "bag/bag_messages.hpp"
+#include <cbostm/bag/ros_messages.hpp>
 
 #include <string>
 

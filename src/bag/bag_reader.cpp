@@ -3,9 +3,7 @@
 #include <cbostm/core/error.hpp>
 
 #include "bag/bag_message_name.hpp"
-#include "bag/compressed_depth.hpp"
-#include "bag/depth_image_message.hpp"
-#include "bag/point_cloud2.hpp"
+#include <cbostm/bag/message_frames.hpp>
 #include "bag/ros_bag_file.hpp"
 #include "io/message_text.hpp"
 

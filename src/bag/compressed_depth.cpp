@@ -1,4 +1,4 @@
-#include "bag/compressed_depth.hpp"
+#include <cbostm/bag/message_frames.hpp>
 
 #include <cbostm/core/error.hpp>
 

@@ -1,4 +1,4 @@
-#include "bag/depth_image_message.hpp"
+#include <cbostm/bag/message_frames.hpp>
 
 #include <cbostm/core/error.hpp>
 #include <cbostm/io/depth_image.hpp>

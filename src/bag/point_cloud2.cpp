@@ -1,4 +1,4 @@
-#include "bag/point_cloud2.hpp"
+#include <cbostm/bag/message_frames.hpp>
 
 #include <cbostm/core/error.hpp>
 

@@ -1,9 +1,9 @@
 #pragma once
 // The one class that touches rosbag_storage and tf2: opens a bag, lists its topics, hands out the
-// messages of a topic as plain structs (bag_messages.hpp), and answers TF lookups from the bag's
+// messages of a topic as plain structs (cbostm/bag/ros_messages.hpp), and answers TF lookups from the bag's
 // /tf and /tf_static. Every ROS or Boost exception becomes a cbostm::Error naming the bag. Std and
 // Eigen only, C++17: its .cpp is built as C++17 (ROS 1's message headers are not C++20).
-#include "bag/bag_messages.hpp"
+#include <cbostm/bag/ros_messages.hpp>
 
 #include <Eigen/Geometry>
 
@@ -46,7 +46,7 @@ class RosBagFile {
   [[nodiscard]] const std::string& path() const;
   [[nodiscard]] std::vector<TopicSummary> topics() const;
 
-  // The messages of `topic` in time order, each decoded if its type is one of bag_messages.hpp's and
+  // The messages of `topic` in time order, each decoded if its type is one of ros_messages.hpp's and
   // its serialized size is at most `max_bytes`. Stops when `visit` returns false. Throws
   // cbostm::Error naming the bag when a record cannot be read.
   void for_each(const std::string& topic, std::uint64_t max_bytes,

@@ -183,7 +183,8 @@ PatrolOutcome PatrolRunner::process(const FrameView& frame, const Eigen::Isometr
     return skip(info, fmt::format("{}: refused: the process died while classifying it {} times", info.key, died));
   map_.begin_attempt(attempt);
   const std::string robot = info.robot.empty() ? config_.default_robot : info.robot;
-  return inspect_and_record(frame, W_T_S, {info.key, info.key, info.stamp, robot, {}, {}, attempt});
+  return inspect_and_record(frame, W_T_S,
+                            {info.key, info.key, info.stamp, robot, info.truth_object, info.truth_label, attempt});
 }
 
 PatrolOutcome PatrolRunner::inspect_and_record(const FrameView& frame, const Eigen::Isometry3d& W_T_S,

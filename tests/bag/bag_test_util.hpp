@@ -1,7 +1,7 @@
 #pragma once
 // Messages for test bags made from frames: a PointCloud2 in one of several layouts, a depth Image
 // and its CameraInfo.
-#include "bag/bag_messages.hpp"
+#include <cbostm/bag/ros_messages.hpp>
 
 #include <cbostm/core/frame.hpp>
 

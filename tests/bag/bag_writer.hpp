@@ -1,8 +1,8 @@
 #pragma once
 // Writes ROS 1 bags for the tests and the fuzz seeds, with rosbag_storage's own writer: clouds,
-// depth images, camera infos and TF given as the plain structs of src/bag/bag_messages.hpp. Std and
+// depth images, camera infos and TF given as the plain structs of include/cbostm/bag/ros_messages.hpp. Std and
 // Eigen only here; its .cpp is C++17 (ROS 1's message headers are not C++20).
-#include "bag/bag_messages.hpp"
+#include <cbostm/bag/ros_messages.hpp>
 
 #include <Eigen/Geometry>
 

@@ -2,6 +2,7 @@
 // labels and scores as the PCD files; bad bags are one message and exit 1 with nothing printed;
 // patrol records a bad message as skipped and goes on; `bag info` lists the topics.
 #include <cbostm/bag/bag_frames.hpp>
+#include <cbostm/map/bag_truth.hpp>
 #include <cbostm/io/frame_io.hpp>
 #include <cbostm/match/site.hpp>
 
@@ -119,7 +120,10 @@ TEST_F(BagCli, ClassifyGivesTheSameAnswersAsThePcdFrames) {
   write_dataset_bag(bag, frames, site);
 
   std::string files;
-  for (const auto& f : frames) files += " " + quoted(f);
+  for (const auto& f : frames) {
+    files += ' ';
+    files += quoted(f);
+  }
   const auto pcd = run_command(kCboscan + " classify" + files + site_and_templates() + " --json");
   ASSERT_EQ(pcd.exit_code, 0) << pcd.err;
   const auto from_bag = run_command(kCboscan + " classify " + quoted(bag) + site_and_templates() + " --json --topic " + kTopic);
@@ -136,6 +140,40 @@ TEST_F(BagCli, ClassifyGivesTheSameAnswersAsThePcdFrames) {
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_EQ(lines_of(text.out).size(), got.size());
   EXPECT_THAT(text.out, HasSubstr(bag.string() + ":" + kTopic + "@1000.000000000  "));
+}
+
+// A patrol over a bag with its truth file (X.bag.truth.yaml) is scored as `cboscan eval` scores the
+// same frames: the map's export, read by `cboscan metrics`, gives eval's tables.
+TEST_F(BagCli, PatrolOverABagWithItsTruthScoresAsEvalOnThePcds) {
+  const std::vector<fs::path> frames = test_frames(sample());
+  const Site site = load_site(sample() / "site.yaml");
+  const fs::path bag = dir / "patrol.bag";
+  write_dataset_bag(bag, frames, site);
+  {
+    std::ofstream truth(bag_truth_path(bag));
+    for (std::size_t i = 0; i < frames.size(); ++i)  // test/<object>/<label>/<frame>
+      truth << "- { stamp: " << 1000 + i << ", object: " << frames[i].parent_path().parent_path().filename().string()
+            << ", label: " << frames[i].parent_path().filename().string() << " }\n";
+  }
+  const auto patrol = run_command(kCboscan + " patrol --quiet " + quoted(bag) + " --map " + quoted(dir / "map.db") +
+                                  site_and_templates() + " --topic " + kTopic);
+  ASSERT_EQ(patrol.exit_code, 0) << patrol.err;
+  const auto csv = run_command(kCboscan + " map export --map " + quoted(dir / "map.db") + " --format csv --out " +
+                               quoted(dir / "bag.csv"));
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  const auto from_bag = run_command(kCboscan + " metrics " + quoted(dir / "bag.csv"));
+  const auto from_eval = run_command(kCboscan + " metrics " + quoted(data_->path() / "report/predictions.csv"));
+  ASSERT_EQ(from_bag.exit_code, 0) << from_bag.err;
+  ASSERT_EQ(from_eval.exit_code, 0) << from_eval.err;
+  EXPECT_EQ(from_bag.out, from_eval.out);
+  EXPECT_THAT(from_bag.out, HasSubstr("extinguisher"));
+  // A malformed truth file refuses the bag, naming the file and the line.
+  std::ofstream(bag_truth_path(bag)) << "- { from: 5, to: 1, object: door_101, label: closed }\n";
+  const auto bad = run_command(kCboscan + " patrol " + quoted(bag) + " --map " + quoted(dir / "map2.db") +
+                               site_and_templates() + " --topic " + kTopic);
+  EXPECT_EQ(bad.exit_code, 0) << bad.err;
+  EXPECT_THAT(bad.err, HasSubstr(bag_truth_path(bag).string() + ":1"));
+  EXPECT_THAT(bad.err, HasSubstr("0 frames processed, 1 skipped"));
 }
 
 TEST_F(BagCli, PatrolRecordsABadMessageAndGoesOn) {

@@ -193,7 +193,7 @@ TEST_F(Patrol, FramesFromMemoryAreRecordedLikeFiles) {
     ASSERT_EQ(a.status, cbostm::PatrolOutcome::Status::processed) << a.reason;
     const cbostm::Frame frame = cbostm::read_frame(info.path);
     const Eigen::Isometry3d W_T_S = info.base_pose ? site.sensor_pose(a.robot, *info.base_pose) : frame.W_T_S;
-    const cbostm::StreamFrameInfo msg{"/camera/depth/points@" + std::to_string(info.stamp), info.stamp, a.robot};
+    const cbostm::StreamFrameInfo msg{"/camera/depth/points@" + std::to_string(info.stamp), info.stamp, a.robot, {}, {}};
     const auto b = from_stream.process(frame, W_T_S, msg);
     ASSERT_EQ(b.status, cbostm::PatrolOutcome::Status::processed) << b.reason;
     ASSERT_EQ(a.objects.size(), b.objects.size());
@@ -209,7 +209,7 @@ TEST_F(Patrol, FramesFromMemoryAreRecordedLikeFiles) {
             one(out / "stream.db", "SELECT group_concat(label) FROM observations ORDER BY id"));
   // Looking away from every object: skipped, with the reason, under the message's key.
   const cbostm::Frame frame = cbostm::read_frame(list.frames[0].path);
-  const cbostm::StreamFrameInfo away{"/camera/depth/points@1", 1.0, "r1"};
+  const cbostm::StreamFrameInfo away{"/camera/depth/points@1", 1.0, "r1", {}, {}};
   Eigen::Isometry3d up = Eigen::Isometry3d::Identity();
   up.translation() = Eigen::Vector3d(0, 0, 500);
   const auto s = from_stream.process(frame, up, away);

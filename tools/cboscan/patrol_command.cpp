@@ -5,6 +5,7 @@
 #include "commands.hpp"
 
 #include <cbostm/bag/bag_frames.hpp>
+#include <cbostm/map/bag_truth.hpp>
 #include <cbostm/core/error.hpp>
 #include <cbostm/map/map_export.hpp>
 #include <cbostm/map/patrol_runner.hpp>
@@ -71,7 +72,7 @@ class Loop {
   }
 
   // A message of a rosbag: a frame with its pose from the bag's TF, or a refusal recorded as skipped.
-  void message(cbostm::BagMessage&& m) {
+  void message(cbostm::BagMessage&& m, const cbostm::BagTruth& truth) {
     refresh();
     if (!m.frame) {
       count(runner_.skip(m.name, m.stamp, m.refusal), m.name);
@@ -80,7 +81,11 @@ class Loop {
     if (const std::string note = tf_offset_note(m); !note.empty() && !o_.quiet)
       fmt::print(stderr, "cboscan: patrol: {}\n", cbostm::one_line(note));
     // The map knows a message as skip() would know its name: "/abs/X.bag:/topic@stamp".
-    const cbostm::StreamFrameInfo info{cbostm::patrol_frame_key(m.name), m.stamp, o_.robot};
+    cbostm::StreamFrameInfo info{cbostm::patrol_frame_key(m.name), m.stamp, o_.robot, {}, {}};
+    if (const cbostm::BagTruth::Span* t = truth.at(m.stamp)) {
+      info.truth_object = t->object;
+      info.truth_label = t->label;
+    }
     report(runner_.process(*m.frame, m.frame->W_T_S, info), m.name);
   }
 
@@ -236,9 +241,10 @@ void run(const PatrolOptions& o) {
     bool in_loop = false;  // an error of the patrol itself (the map cannot be written) stops it
     try {
       const cbostm::BagReader bag(bag_path);
+      const cbostm::BagTruth truth = cbostm::read_bag_truth(bag_path);  // X.bag.truth.yaml, for scoring
       bag.read(o.bag.read_options(bag, site), [&](cbostm::BagMessage&& m) {
         in_loop = true;
-        loop.message(std::move(m));
+        loop.message(std::move(m), truth);
         in_loop = false;
         return !g_stop;
       });

@@ -4,8 +4,6 @@ add_executable(cbostm_node main.cpp inspection_node.cpp area_markers.cpp node_co
 # it: the files that include ROS are C++17 and see the library only through node_core.hpp.
 set_source_files_properties(main.cpp inspection_node.cpp area_markers.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
 target_link_libraries(cbostm_node PRIVATE cbostm::inspect cbostm::map cbostm::bag fmt::fmt PkgConfig::CBOSTM_ROS_NODE)
-# The bag component's message decoders (src/bag), shared with the bag reader.
-target_include_directories(cbostm_node PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # ROS's headers are not ours to keep warning-free.
 get_target_property(ros_includes PkgConfig::CBOSTM_ROS_NODE INTERFACE_INCLUDE_DIRECTORIES)
 if(ros_includes)

@@ -9,8 +9,7 @@
 #include <cbostm/match/site.hpp>
 #include <cbostm/match/template_store.hpp>
 
-#include "bag/depth_image_message.hpp"
-#include "bag/point_cloud2.hpp"
+#include <cbostm/bag/message_frames.hpp>
 
 #include <fmt/core.h>
 
@@ -155,7 +154,7 @@ std::vector<ObjectStatus> NodeCore::objects() const {
 
 FrameReport NodeCore::process(const CloudInput& cloud, const Eigen::Isometry3d& W_T_S, const FrameStamp& at) {
   cbostm::PatrolRunner& runner = *s_->pipeline->runner;
-  const cbostm::StreamFrameInfo info{at.key, at.stamp, s_->config.robot};
+  const cbostm::StreamFrameInfo info{at.key, at.stamp, s_->config.robot, {}, {}};
   if (const auto layout = in_place_layout(cloud)) {
     cbostm::FrameView view(cloud.data, cloud.width, cloud.height, *layout, cloud.row_step);
     view.source = at.key;
@@ -198,11 +197,11 @@ FrameReport NodeCore::process(const DepthInput& image, const Eigen::Isometry3d& 
   } catch (const cbostm::Error& e) {
     return skip(at, e.what());
   }
-  return s_->answer(s_->pipeline->runner->process(frame, W_T_S, {at.key, at.stamp, s_->config.robot}), at);
+  return s_->answer(s_->pipeline->runner->process(frame, W_T_S, {at.key, at.stamp, s_->config.robot, {}, {}}), at);
 }
 
 FrameReport NodeCore::skip(const FrameStamp& at, const std::string& reason) {
-  return s_->answer(s_->pipeline->runner->skip(cbostm::StreamFrameInfo{at.key, at.stamp, s_->config.robot}, reason), at);
+  return s_->answer(s_->pipeline->runner->skip(cbostm::StreamFrameInfo{at.key, at.stamp, s_->config.robot, {}, {}}, reason), at);
 }
 
 std::string NodeCore::reload() {

@@ -47,6 +47,7 @@ struct StreamFrameInfo {
   std::string key;   // how the map knows the frame, e.g. "/camera/depth/points@1765540800.250000000"
   double stamp = 0;  // [s since the Unix epoch]
   std::string robot;  // empty: the runner's default robot
+  std::string truth_object, truth_label;  // what it truly shows, where known (a bag's truth file)
 };
 
 class PatrolRunner {

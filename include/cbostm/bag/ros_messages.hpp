@@ -1,7 +1,8 @@
 #pragma once
-// The ROS messages cbostm reads, as plain structs: the only code that sees ROS types
-// (ros_bag_file.cpp, compiled as C++17 because ROS 1's message headers are not C++20) copies
-// them into these, and the decoders work on these alone. Std only, C++17.
+// The ROS messages cbostm reads, as plain structs: the code that sees ROS types (the bag reader's
+// ros_bag_file.cpp, cbostm_node's ROS side, compiled as C++17 because ROS 1's message headers are
+// not C++20) copies or points them into these, and the decoders (message_frames.hpp) work on these
+// alone. Std only, C++17 and C++20.
 #include <cstdint>
 #include <string>
 #include <vector>
