@@ -3,6 +3,7 @@
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/String.h>
@@ -70,10 +71,19 @@ sensor_msgs::Image message_of(const DepthImage& d) {
   return m;
 }
 
-sensor_msgs::CameraInfo message_of(const CameraInfo& c, const DepthImage& d) {
-  sensor_msgs::CameraInfo m;
+sensor_msgs::CompressedImage message_of(const CompressedDepth& d) {
+  sensor_msgs::CompressedImage m;
   m.header.stamp = ros::Time(d.stamp);
   m.header.frame_id = d.frame_id;
+  m.format = d.format;
+  m.data = d.data;
+  return m;
+}
+
+sensor_msgs::CameraInfo message_of(const CameraInfo& c, double stamp, const std::string& frame_id) {
+  sensor_msgs::CameraInfo m;
+  m.header.stamp = ros::Time(stamp);
+  m.header.frame_id = frame_id;
   m.width = c.width;
   m.height = c.height;
   m.distortion_model = "plumb_bob";
@@ -117,8 +127,13 @@ void write_bag(const std::filesystem::path& path, const BagTopics& topics, const
     }
     for (const DepthImage& d : step.images) {
       at += ros::Duration(spacing / 10);
-      bag.write(topics.camera_info, at, message_of(camera, d));
+      bag.write(topics.camera_info, at, message_of(camera, d.stamp, d.frame_id));
       bag.write(topics.image, at + ros::Duration(spacing / 20), message_of(d));
+    }
+    for (const CompressedDepth& d : step.compressed) {
+      at += ros::Duration(spacing / 10);
+      bag.write(topics.camera_info, at, message_of(camera, d.stamp, d.frame_id));
+      bag.write(topics.compressed, at + ros::Duration(spacing / 20), message_of(d));
     }
   }
   bag.close();

@@ -35,21 +35,31 @@ struct DepthImage {
   std::string encoding = "16UC1";  // written as given, so a test can publish a wrong one
 };
 
+// A sensor_msgs/CompressedImage as compressed_depth_image_transport sends it: a 12-byte header,
+// then a 16-bit PNG.
+struct CompressedDepth {
+  std::vector<std::uint8_t> data;
+  double stamp = 0;
+  std::string frame_id;
+  std::string format = "16UC1; compressedDepth png";
+};
+
 struct CameraInfo {
   std::uint32_t width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;
 };
 
-// One step of the bag: one message of transforms on /tf, then the clouds and the images (each
-// with a CameraInfo of the same stamp).
+// One step of the bag: one message of transforms on /tf, then the clouds and the images, plain or
+// compressed (each with a CameraInfo of the same stamp).
 struct BagStep {
   std::vector<Transform> tf;
   std::vector<Cloud> clouds;
   std::vector<DepthImage> images;
+  std::vector<CompressedDepth> compressed;
 };
 
 struct BagTopics {
-  std::string points, image, camera_info;
+  std::string points, image, camera_info, compressed;
 };
 
 // A bag as a robot records it: `fixed` latched on /tf_static, then the steps `spacing` seconds of

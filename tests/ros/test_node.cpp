@@ -2,6 +2,7 @@
 // from a simulated patrol (`cboscan synth --patrol`) with its TF played by `rosbag play`, and what
 // the node publishes held against the truth and against `cboscan patrol` on the same frames.
 #include <cbostm/inspector.hpp>
+#include <cbostm/io/depth_image.hpp>
 #include <cbostm/io/frame_io.hpp>
 #include <cbostm/map/patrol_input.hpp>
 #include <cbostm/match/site.hpp>
@@ -208,6 +209,24 @@ const char* kByStamp =
     "SELECT printf('%.3f', o.stamp), o.object_id, o.label, printf('%.6f', o.score) FROM observations o "
     "ORDER BY o.stamp, o.object_id";
 
+// Every frame answered and one more message skipped naming `skipped_because`, and the node's map
+// that of `cboscan patrol` on the same frames (the PCDs), label for label and score for score.
+void expect_the_patrols_answers(const fs::path& d, const NodeRun& run, std::size_t frames,
+                                const std::string& skipped_because) {
+  ASSERT_EQ(run.states.size(), frames + 1);
+  std::vector<double> latencies;
+  std::vector<std::string> skipped;
+  read_states(run.states, latencies, skipped);
+  ASSERT_EQ(skipped.size(), 1u);
+  EXPECT_NE(skipped[0].find(skipped_because), std::string::npos) << skipped[0];
+  const fs::path cli_map = run.map.parent_path() / "cli.db";
+  const auto patrol = run_command(kCboscan + " patrol --quiet --site " + q(d / "sim" / "site.yaml") + " --templates " +
+                                  q(d / "templates") + " --map " + q(cli_map) + " --utc-offset +00:00 " +
+                                  q(d / "sim" / "stream"));
+  ASSERT_EQ(patrol.exit_code, 0) << patrol.err;
+  EXPECT_EQ(rows(run.map, kByStamp), rows(cli_map, kByStamp));
+}
+
 TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages) {
   const fs::path d = data_->path();
   const cbostm::Site site = cbostm::load_site(d / "sim" / "site.yaml");
@@ -222,7 +241,7 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
     const cbostm::PatrolFrameInfo& f = (*frames_)[i];
     ASSERT_TRUE(f.base_pose.has_value());
     const cbostm::Frame frame = cbostm::read_frame(f.path);
-    rh::BagStep step{{{*f.base_pose, "map", "base_link", f.stamp}}, {}, {}};
+    rh::BagStep step{{{*f.base_pose, "map", "base_link", f.stamp}}, {}, {}, {}};
     step.clouds.push_back({frame.points, frame.width, frame.height, f.stamp, "camera_depth_optical_frame", true});
     if (i == bad_at) {
       step.tf.push_back({*f.base_pose, "map", "base_link", f.stamp + 2});  // TF has it: the cloud alone is wrong
@@ -231,7 +250,7 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
     }
     steps.push_back(std::move(step));
   }
-  rh::write_bag(bag_path, {kTopic, "", ""}, {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0},
+  rh::write_bag(bag_path, {kTopic, "", "", ""}, {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0},
                 steps, 0.3);
   NodeRun run;
   run_node(d, "clouds", bag_path, "points:=" + kTopic, frames_->size() + 2, run);
@@ -301,7 +320,7 @@ TEST_F(RosNode, DepthImagesWithCameraInfoGiveTheCloudsAnswers) {
   for (std::size_t i = 0; i < frames_->size(); ++i) {
     const cbostm::PatrolFrameInfo& f = (*frames_)[i];
     const cbostm::Frame frame = cbostm::read_frame(f.path);
-    rh::BagStep step{{{*f.base_pose, "map", "base_link", f.stamp}}, {}, {}};
+    rh::BagStep step{{{*f.base_pose, "map", "base_link", f.stamp}}, {}, {}, {}};
     rh::DepthImage image{std::vector<std::uint16_t>(frame.points.size(), 0), frame.width, frame.height, f.stamp,
                          "camera_depth_optical_frame", "16UC1"};
     for (std::size_t k = 0; k < frame.points.size(); ++k)
@@ -315,25 +334,55 @@ TEST_F(RosNode, DepthImagesWithCameraInfoGiveTheCloudsAnswers) {
     }
     steps.push_back(std::move(step));
   }
-  rh::write_bag(bag_path, {"", "/camera/depth/image_raw", "/camera/depth/camera_info"},
+  rh::write_bag(bag_path, {"", "/camera/depth/image_raw", "/camera/depth/camera_info", ""},
                 {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0}, steps, 0.3, K);
   NodeRun run;
   run_node(d, "images", bag_path, "depth_image:=/camera/depth/image_raw camera_info:=/camera/depth/camera_info",
            frames_->size() + 1, run);
   if (HasFatalFailure()) return;
-  ASSERT_EQ(run.states.size(), frames_->size() + 1);
-  std::vector<double> latencies;
-  std::vector<std::string> skipped;
-  read_states(run.states, latencies, skipped);
-  ASSERT_EQ(skipped.size(), 1u);
-  EXPECT_NE(skipped[0].find("rgb8"), std::string::npos) << skipped[0];
+  expect_the_patrols_answers(d, run, frames_->size(), "rgb8");
+}
 
-  const fs::path cli_map = d / "cli_images.db";
-  const auto patrol = run_command(kCboscan + " patrol --quiet --site " + q(d / "sim" / "site.yaml") + " --templates " +
-                                  q(d / "templates") + " --map " + q(cli_map) + " --utc-offset +00:00 " +
-                                  q(d / "sim" / "stream"));
-  ASSERT_EQ(patrol.exit_code, 0) << patrol.err;
-  EXPECT_EQ(rows(run.map, kByStamp), rows(cli_map, kByStamp));
+// The same frames as compressed_depth_image_transport sends them over a robot's Wi-Fi (16UC1 in a
+// PNG after a 12-byte header): the clouds' answers again. One of another codec (RVL) is skipped,
+// naming its format.
+TEST_F(RosNode, CompressedDepthGivesTheCloudsAnswers) {
+  const fs::path d = data_->path();
+  const cbostm::Site site = cbostm::load_site(d / "sim" / "site.yaml");
+  const cbostm::synth::SensorModel sensor;
+  const cbostm::PinholeIntrinsics K{static_cast<std::uint32_t>(sensor.width), static_cast<std::uint32_t>(sensor.height),
+                                    sensor.fx(), sensor.fy(), sensor.cx(), sensor.cy()};
+  const fs::path bag_path = d / "compressed.bag";
+  std::vector<rh::BagStep> steps;
+  for (std::size_t i = 0; i < frames_->size(); ++i) {
+    const cbostm::PatrolFrameInfo& f = (*frames_)[i];
+    const cbostm::Frame frame = cbostm::read_frame(f.path);
+    std::vector<std::uint16_t> mm(frame.points.size(), 0);
+    for (std::size_t k = 0; k < frame.points.size(); ++k)
+      if (frame.points[k].allFinite()) mm[k] = static_cast<std::uint16_t>(std::lround(frame.points[k].z() * 1000));
+    const fs::path png = d / "compressed_frame.png";
+    cbostm::write_depth_png(png, {reinterpret_cast<const std::uint8_t*>(mm.data()), frame.width, frame.height,
+                                  std::size_t{frame.width} * 2, cbostm::DepthPixel::u16, false});
+    std::ifstream in(png, std::ios::binary);
+    std::vector<std::uint8_t> data(12, 0);  // the transport's header: its format and quantisation, unused for 16UC1
+    data.insert(data.end(), std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    rh::BagStep step{{{*f.base_pose, "map", "base_link", f.stamp}}, {}, {}, {}};
+    step.compressed.push_back({data, f.stamp, "camera_depth_optical_frame"});
+    if (i == frames_->size() / 2) {
+      step.tf.push_back({*f.base_pose, "map", "base_link", f.stamp + 1});
+      step.compressed.push_back({data, f.stamp + 1, "camera_depth_optical_frame", "16UC1; compressedDepth rvl"});
+    }
+    steps.push_back(std::move(step));
+  }
+  rh::write_bag(bag_path, {"", "", "/camera/depth/camera_info", "/camera/depth/image_raw/compressedDepth"},
+                {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0}, steps, 0.3,
+                {K.width, K.height, K.fx, K.fy, K.cx, K.cy});
+  NodeRun run;
+  run_node(d, "compressed", bag_path,
+           "compressed_depth:=/camera/depth/image_raw/compressedDepth camera_info:=/camera/depth/camera_info",
+           frames_->size() + 1, run);
+  if (HasFatalFailure()) return;
+  expect_the_patrols_answers(d, run, frames_->size(), "compressedDepth rvl");
 }
 
 }  // namespace

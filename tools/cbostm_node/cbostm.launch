@@ -8,6 +8,7 @@
   <arg name="robot" default="" />
   <arg name="points" default="/camera/depth/points" />
   <arg name="depth_image" default="/camera/depth/image_raw" />
+  <arg name="compressed_depth" default="/camera/depth/image_raw/compressedDepth" />
   <arg name="camera_info" default="/camera/depth/camera_info" />
   <arg name="utc_offset_minutes" default="0" />
   <arg name="tf_cache" default="30" />
@@ -24,6 +25,7 @@
     <param name="queue_size" value="$(arg queue_size)" />
     <remap from="points" to="$(arg points)" />
     <remap from="depth/image" to="$(arg depth_image)" />
+    <remap from="depth/compressed" to="$(arg compressed_depth)" />
     <remap from="depth/camera_info" to="$(arg camera_info)" />
   </node>
 </launch>

@@ -96,12 +96,13 @@ InspectionNode::InspectionNode(ros::NodeHandle nh, ros::NodeHandle pnh, NodeConf
   // Frames come faster than they are classified: keep the newest few, not a growing backlog.
   cloud_sub_ = nh_.subscribe("points", c.queue_size, &InspectionNode::on_cloud, this);
   depth_sub_ = nh_.subscribe("depth/image", c.queue_size, &InspectionNode::on_depth, this);
+  compressed_sub_ = nh_.subscribe("depth/compressed", c.queue_size, &InspectionNode::on_compressed_depth, this);
   info_sub_ = nh_.subscribe("depth/camera_info", 1, &InspectionNode::on_camera_info, this);
   reload_timer_ = nh_.createWallTimer(ros::WallDuration(c.reload_period), &InspectionNode::on_reload_timer, this);
   markers_pub_.publish(area_markers(core_.objects(), core_.world_frame()));
-  ROS_INFO("cbostm_node: site %s, %zu objects, %zu templates, map %s, world frame '%s', listening on %s and %s",
+  ROS_INFO("cbostm_node: site %s, %zu objects, %zu templates, map %s, world frame '%s', listening on %s, %s and %s",
            c.site.c_str(), core_.objects().size(), core_.template_count(), c.map.c_str(), core_.world_frame().c_str(),
-           cloud_sub_.getTopic().c_str(), depth_sub_.getTopic().c_str());
+           cloud_sub_.getTopic().c_str(), depth_sub_.getTopic().c_str(), compressed_sub_.getTopic().c_str());
 }
 
 void InspectionNode::on_reload_timer(const ros::WallTimerEvent&) {
@@ -154,14 +155,17 @@ void InspectionNode::on_cloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
   }
 }
 
+CameraInput InspectionNode::camera() const {
+  CameraInput c;
+  c.width = camera_info_->width;
+  c.height = camera_info_->height;
+  std::copy(camera_info_->K.begin(), camera_info_->K.end(), c.K);
+  c.topic = info_sub_.getTopic();
+  return c;
+}
+
 void InspectionNode::on_depth(const sensor_msgs::Image::ConstPtr& msg) {
-  const FrameStamp at = stamp_of(depth_sub_.getTopic(), msg->header);
-  try {
-    if (!camera_info_)
-      return publish(core_.skip(at, at.key + ": no CameraInfo on " + info_sub_.getTopic() + " yet"));
-    Eigen::Isometry3d W_T_S;
-    std::string why;
-    if (!sensor_pose(msg->header, W_T_S, why)) return publish(core_.skip(at, at.key + ": " + why));
+  handle_depth(msg->header, depth_sub_.getTopic(), [&] {
     DepthInput in;
     in.width = msg->width;
     in.height = msg->height;
@@ -170,14 +174,45 @@ void InspectionNode::on_depth(const sensor_msgs::Image::ConstPtr& msg) {
     in.big_endian = msg->is_bigendian != 0;
     in.data = msg->data.data();
     in.size = msg->data.size();
-    in.info_width = camera_info_->width;
-    in.info_height = camera_info_->height;
-    std::copy(camera_info_->K.begin(), camera_info_->K.end(), in.K);
-    in.info_topic = info_sub_.getTopic();
+    return in;
+  });
+}
+
+void InspectionNode::on_compressed_depth(const sensor_msgs::CompressedImage::ConstPtr& msg) {
+  handle_depth(msg->header, compressed_sub_.getTopic(), [&] {
+    CompressedDepthInput in;
+    in.format = msg->format;
+    in.data = msg->data.data();
+    in.size = msg->data.size();
+    return in;
+  });
+}
+
+template <class MakeInput>
+void InspectionNode::handle_depth(const std_msgs::Header& header, const std::string& topic, MakeInput make_input) {
+  const FrameStamp at = stamp_of(topic, header);
+  try {
+    Eigen::Isometry3d W_T_S;
+    std::string why;
+    if (!camera_and_pose(header, at, W_T_S, why)) return publish(core_.skip(at, why));
+    auto in = make_input();
+    in.camera = camera();
     publish(core_.process(in, W_T_S, at));
   } catch (const std::exception& e) {
+    // The map could not be written (disk full, a damaged file): nothing of this frame was kept.
     ROS_ERROR_THROTTLE(10, "cbostm_node: %s: not recorded: %s", at.key.c_str(), e.what());
   }
+}
+
+bool InspectionNode::camera_and_pose(const std_msgs::Header& header, const FrameStamp& at, Eigen::Isometry3d& W_T_S,
+                                     std::string& why) {
+  if (!camera_info_) {
+    why = at.key + ": no CameraInfo on " + info_sub_.getTopic() + " yet";
+    return false;
+  }
+  if (sensor_pose(header, W_T_S, why)) return true;
+  why = at.key + ": " + why;
+  return false;
 }
 
 void InspectionNode::publish(const FrameReport& r) {

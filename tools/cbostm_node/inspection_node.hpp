@@ -6,6 +6,7 @@
 
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/buffer.h>
@@ -27,11 +28,18 @@ class InspectionNode {
  private:
   void on_cloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   void on_depth(const sensor_msgs::Image::ConstPtr& msg);
+  void on_compressed_depth(const sensor_msgs::CompressedImage::ConstPtr& msg);
   void on_camera_info(const sensor_msgs::CameraInfo::ConstPtr& msg);
   void on_reload_timer(const ros::WallTimerEvent&);
 
+  // A depth image, plain or compressed: its camera and pose, then the library; never throws.
+  template <class MakeInput>
+  void handle_depth(const std_msgs::Header& header, const std::string& topic, MakeInput make_input);
   // The sensor's pose at the message's stamp, or why there is none.
   bool sensor_pose(const std_msgs::Header& header, Eigen::Isometry3d& W_T_S, std::string& why);
+  // For a depth image: a CameraInfo seen, and the sensor's pose; else why not, naming the frame.
+  bool camera_and_pose(const std_msgs::Header& header, const FrameStamp& at, Eigen::Isometry3d& W_T_S, std::string& why);
+  [[nodiscard]] CameraInput camera() const;  // of the latest CameraInfo
   void publish(const FrameReport& report);
 
   NodeCore core_;
@@ -39,7 +47,7 @@ class InspectionNode {
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;
   sensor_msgs::CameraInfo::ConstPtr camera_info_;
-  ros::Subscriber cloud_sub_, depth_sub_, info_sub_;
+  ros::Subscriber cloud_sub_, depth_sub_, compressed_sub_, info_sub_;
   ros::Publisher states_pub_, alerts_pub_, diagnostics_pub_, markers_pub_;
   ros::WallTimer reload_timer_;
 };

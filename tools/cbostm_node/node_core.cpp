@@ -96,6 +96,23 @@ struct NodeCore::State {
     return p;
   }
 
+  // A depth image with its camera: back-projected, classified and recorded, or skipped with why.
+  FrameReport image(const cbostm::bag::ImageMessage& m, const CameraInput& camera, const Eigen::Isometry3d& W_T_S,
+                    const FrameStamp& at) {
+    cbostm::bag::CameraInfoMessage info;
+    info.width = camera.width;
+    info.height = camera.height;
+    std::copy(std::begin(camera.K), std::end(camera.K), std::begin(info.K));
+    const cbostm::StreamFrameInfo stream{at.key, at.stamp, config.robot, {}, {}};
+    cbostm::Frame frame;
+    try {
+      frame = cbostm::bag::image_to_frame(m, info, camera.topic, at.key, limits);
+    } catch (const cbostm::Error& e) {
+      return answer(pipeline->runner->skip(stream, e.what()), at);
+    }
+    return answer(pipeline->runner->process(frame, W_T_S, stream), at);
+  }
+
   FrameReport answer(const cbostm::PatrolOutcome& out, const FrameStamp& at) {
     FrameReport r;
     r.processed = out.status == cbostm::PatrolOutcome::Status::processed;
@@ -187,17 +204,22 @@ FrameReport NodeCore::process(const DepthInput& image, const Eigen::Isometry3d& 
   m.big_endian = image.big_endian;
   m.step = image.step;
   m.data.assign(image.data, image.data + image.size);
-  cbostm::bag::CameraInfoMessage info;
-  info.width = image.info_width;
-  info.height = image.info_height;
-  std::copy(std::begin(image.K), std::end(image.K), std::begin(info.K));
-  cbostm::Frame frame;
+  return s_->image(m, image.camera, W_T_S, at);
+}
+
+FrameReport NodeCore::process(const CompressedDepthInput& image, const Eigen::Isometry3d& W_T_S,
+                              const FrameStamp& at) {
+  cbostm::bag::CompressedImageMessage m;
+  m.header = header_of(at);
+  m.format = image.format;
+  m.data.assign(image.data, image.data + image.size);
+  cbostm::bag::ImageMessage decoded;
   try {
-    frame = cbostm::bag::image_to_frame(m, info, image.info_topic, at.key, s_->limits);
+    decoded = cbostm::bag::decode_compressed_depth(m, at.key, s_->limits);
   } catch (const cbostm::Error& e) {
     return skip(at, e.what());
   }
-  return s_->answer(s_->pipeline->runner->process(frame, W_T_S, {at.key, at.stamp, s_->config.robot, {}, {}}), at);
+  return s_->image(decoded, image.camera, W_T_S, at);
 }
 
 FrameReport NodeCore::skip(const FrameStamp& at, const std::string& reason) {

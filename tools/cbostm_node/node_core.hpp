@@ -44,16 +44,30 @@ struct CloudInput {
   std::size_t size = 0;
 };
 
-// A sensor_msgs/Image (depth) and the K of its sensor_msgs/CameraInfo, not owned.
+// The latest sensor_msgs/CameraInfo of a depth topic: its size and K.
+struct CameraInput {
+  std::uint32_t width = 0, height = 0;
+  double K[9] = {};
+  std::string topic;
+};
+
+// A sensor_msgs/Image (depth) and its camera, not owned.
 struct DepthInput {
   std::uint32_t width = 0, height = 0, step = 0;
   std::string encoding;
   bool big_endian = false;
   const std::uint8_t* data = nullptr;
   std::size_t size = 0;
-  std::uint32_t info_width = 0, info_height = 0;
-  double K[9] = {};
-  std::string info_topic;
+  CameraInput camera;
+};
+
+// A sensor_msgs/CompressedImage of compressed_depth_image_transport ("16UC1; compressedDepth png")
+// and its camera, not owned: what a robot sends a depth stream over Wi-Fi as.
+struct CompressedDepthInput {
+  std::string format;
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
+  CameraInput camera;
 };
 
 // When and where a frame was taken, and when it came in.
@@ -103,6 +117,7 @@ class NodeCore {
   // skipped with its reason. Throws cbostm::Error only when the map cannot be written.
   FrameReport process(const CloudInput& cloud, const Eigen::Isometry3d& W_T_S, const FrameStamp& at);
   FrameReport process(const DepthInput& image, const Eigen::Isometry3d& W_T_S, const FrameStamp& at);
+  FrameReport process(const CompressedDepthInput& image, const Eigen::Isometry3d& W_T_S, const FrameStamp& at);
   // A frame refused before it could be classified (e.g. TF cannot place it).
   FrameReport skip(const FrameStamp& at, const std::string& reason);
 
