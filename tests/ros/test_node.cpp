@@ -28,6 +28,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <thread>
@@ -151,10 +152,18 @@ struct NodeRun {
   fs::path map;
 };
 
-// Starts rosmaster and the node (through its launch file) on 127.0.0.1, plays `bag` with rosbag
-// play, waits for `expected` answers on /cbostm/states and stops both, as a user would (SIGINT).
-void run_node(const fs::path& d, const std::string& name, const fs::path& bag, const std::string& launch_args,
-              std::size_t expected, NodeRun& run) {
+// One bag played: how many answers the node has given in all once it is done, and what to do then.
+struct Playback {
+  fs::path bag;
+  std::size_t answers = 0;
+  std::function<void()> after;
+};
+
+// Starts rosmaster and the node (through its launch file, with the template store `templates`) on
+// 127.0.0.1, plays each bag with rosbag play and waits for its answers on /cbostm/states, and stops
+// both, as a user would (SIGINT).
+void run_node(const fs::path& d, const std::string& name, const fs::path& templates, const std::string& launch_args,
+              const std::vector<Playback>& bags, NodeRun& run) {
   const fs::path dir = d / name;
   fs::create_directories(dir);
   const int port = free_port();
@@ -172,15 +181,18 @@ void run_node(const fs::path& d, const std::string& name, const fs::path& bag, c
   }
   run.map = dir / "node.db";
   Process node("roslaunch " + q(kNodeDir / "cbostm.launch") + " site:=" + q(d / "sim" / "site.yaml") +
-               " templates:=" + q(d / "templates") + " map:=" + q(run.map) + " robot:=r1 " + launch_args +
+               " templates:=" + q(templates) + " map:=" + q(run.map) + " robot:=r1 " + launch_args +
                " tf_cache:=7200 queue_size:=100 utc_offset_minutes:=0 > " + q(dir / "node.log") + " 2>&1");
   ASSERT_TRUE(wait_for([&] { return listener->has_publisher(); }, std::chrono::seconds(90)))
       << "the node did not come up:\n"
       << text_of(dir / "node.log") << "\nrosnode list: " << run_command("timeout 20 rosnode list").out
       << "\nrostopic info: " << run_command("timeout 20 rostopic info /cbostm/states 2>&1").out;
-  const auto play = run_command("rosbag play --quiet --wait-for-subscribers " + q(bag));
-  ASSERT_EQ(play.exit_code, 0) << play.err;
-  EXPECT_TRUE(wait_for([&] { return listener->received().size() >= expected; }, std::chrono::seconds(120)));
+  for (const Playback& p : bags) {
+    const auto play = run_command("rosbag play --quiet --wait-for-subscribers " + q(p.bag));
+    ASSERT_EQ(play.exit_code, 0) << play.err;
+    EXPECT_TRUE(wait_for([&] { return listener->received().size() >= p.answers; }, std::chrono::seconds(120)));
+    if (p.after) p.after();
+  }
   EXPECT_TRUE(node.running()) << "the node died on the way:\n" << text_of(dir / "node.log");
   EXPECT_NE(node.stop(), -1) << "the node did not stop on SIGINT:\n" << text_of(dir / "node.log");
   run.states = listener->received();
@@ -253,7 +265,7 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
   rh::write_bag(bag_path, {kTopic, "", "", ""}, {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0},
                 steps, 0.3);
   NodeRun run;
-  run_node(d, "clouds", bag_path, "points:=" + kTopic, frames_->size() + 2, run);
+  run_node(d, "clouds", d / "templates", "points:=" + kTopic, {{bag_path, frames_->size() + 2, {}}}, run);
   if (HasFatalFailure()) return;
 
   // Every message answered, the two bad ones skipped with their reasons.
@@ -337,8 +349,9 @@ TEST_F(RosNode, DepthImagesWithCameraInfoGiveTheCloudsAnswers) {
   rh::write_bag(bag_path, {"", "/camera/depth/image_raw", "/camera/depth/camera_info", ""},
                 {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0}, steps, 0.3, K);
   NodeRun run;
-  run_node(d, "images", bag_path, "depth_image:=/camera/depth/image_raw camera_info:=/camera/depth/camera_info",
-           frames_->size() + 1, run);
+  run_node(d, "images", d / "templates",
+           "depth_image:=/camera/depth/image_raw camera_info:=/camera/depth/camera_info",
+           {{bag_path, frames_->size() + 1, {}}}, run);
   if (HasFatalFailure()) return;
   expect_the_patrols_answers(d, run, frames_->size(), "rgb8");
 }
@@ -378,11 +391,63 @@ TEST_F(RosNode, CompressedDepthGivesTheCloudsAnswers) {
                 {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0}, steps, 0.3,
                 {K.width, K.height, K.fx, K.fy, K.cx, K.cy});
   NodeRun run;
-  run_node(d, "compressed", bag_path,
+  run_node(d, "compressed", d / "templates",
            "compressed_depth:=/camera/depth/image_raw/compressedDepth camera_info:=/camera/depth/camera_info",
-           frames_->size() + 1, run);
+           {{bag_path, frames_->size() + 1, {}}}, run);
   if (HasFatalFailure()) return;
   expect_the_patrols_answers(d, run, frames_->size(), "compressedDepth rvl");
+}
+
+// Templates recorded while the node runs are used from the next frames on: a node started on an
+// empty store skips the first frames ("no templates"), and once the store is filled (and
+// ~reload_period has passed) it answers the rest as `cboscan patrol` does.
+TEST_F(RosNode, TemplatesRecordedWhileItRunsAreUsed) {
+  const fs::path d = data_->path();
+  const cbostm::Site site = cbostm::load_site(d / "sim" / "site.yaml");
+  const std::size_t half = frames_->size() / 2;
+  std::vector<rh::BagStep> first, second;
+  for (std::size_t i = 0; i < frames_->size(); ++i) {
+    const cbostm::PatrolFrameInfo& f = (*frames_)[i];
+    const cbostm::Frame frame = cbostm::read_frame(f.path);
+    rh::BagStep step{{{*f.base_pose, "map", "base_link", f.stamp}}, {}, {}, {}};
+    step.clouds.push_back({frame.points, frame.width, frame.height, f.stamp, "camera_depth_optical_frame", true});
+    (i < half ? first : second).push_back(std::move(step));
+  }
+  const rh::Transform mount{site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0};
+  rh::write_bag(d / "first.bag", {kTopic, "", "", ""}, mount, first, 0.3);
+  rh::write_bag(d / "second.bag", {kTopic, "", "", ""}, mount, second, 0.3);
+  const fs::path store = d / "reload" / "templates";
+  fs::create_directories(store);
+  NodeRun run;
+  run_node(d, "reload", store, "points:=" + kTopic + " reload_period:=0.5",
+           {{d / "first.bag", half,
+             [&] {
+               fs::copy(d / "templates", store, fs::copy_options::recursive);
+               std::this_thread::sleep_for(std::chrono::seconds(4));  // 8 reload periods
+             }},
+            {d / "second.bag", frames_->size(), {}}},
+           run);
+  if (HasFatalFailure()) return;
+  ASSERT_EQ(run.states.size(), frames_->size());
+  for (std::size_t i = 0; i < run.states.size(); ++i) {
+    const bool skipped = run.states[i].find("\"status\":\"skipped\"") != std::string::npos;
+    EXPECT_EQ(skipped, i < half) << i << ": " << run.states[i];
+    if (skipped) {
+      EXPECT_NE(run.states[i].find("no templates"), std::string::npos) << run.states[i];
+    }
+  }
+  // The frames after the reload, as the patrol answers them with the full store.
+  const fs::path cli_map = d / "reload" / "cli.db";
+  const auto patrol = run_command(kCboscan + " patrol --quiet --site " + q(d / "sim" / "site.yaml") + " --templates " +
+                                  q(d / "templates") + " --map " + q(cli_map) + " --utc-offset +00:00 " +
+                                  q(d / "sim" / "stream"));
+  ASSERT_EQ(patrol.exit_code, 0) << patrol.err;
+  const std::string after = "SELECT printf('%.3f', o.stamp), o.object_id, o.label, printf('%.6f', o.score) FROM "
+                            "observations o WHERE o.stamp >= " + std::to_string((*frames_)[half].stamp - 1e-3) +
+                            " ORDER BY o.stamp, o.object_id";
+  const auto from_node = rows(run.map, after);
+  EXPECT_FALSE(from_node.empty());
+  EXPECT_EQ(from_node, rows(cli_map, after));
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
   <arg name="utc_offset_minutes" default="0" />
   <arg name="tf_cache" default="30" />
   <arg name="queue_size" default="2" />
+  <arg name="reload_period" default="2" />
 
   <node pkg="cbostm" type="cbostm_node" name="cbostm" output="screen" respawn="true" respawn_delay="2">
     <param name="site" value="$(arg site)" />
@@ -23,6 +24,7 @@
     <param name="utc_offset_minutes" value="$(arg utc_offset_minutes)" />
     <param name="tf_cache" value="$(arg tf_cache)" />
     <param name="queue_size" value="$(arg queue_size)" />
+    <param name="reload_period" value="$(arg reload_period)" />
     <remap from="points" to="$(arg points)" />
     <remap from="depth/image" to="$(arg depth_image)" />
     <remap from="depth/compressed" to="$(arg compressed_depth)" />
