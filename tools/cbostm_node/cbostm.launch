@@ -4,7 +4,7 @@
   <arg name="site" />
   <arg name="templates" default="" />
   <arg name="map" default="$(env HOME)/.ros/cbostm/map.db" />
-  <arg name="world_frame" default="map" />
+  <arg name="world_frame" default="" />  <!-- empty: the site file's world_frame (default map) -->
   <arg name="robot" default="" />
   <arg name="points" default="/camera/depth/points" />
   <arg name="depth_image" default="/camera/depth/image_raw" />
