@@ -155,48 +155,48 @@ void InspectionNode::on_cloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
   }
 }
 
-CameraInput InspectionNode::camera() const {
-  CameraInput c;
-  c.width = camera_info_->width;
-  c.height = camera_info_->height;
-  std::copy(camera_info_->K.begin(), camera_info_->K.end(), c.K);
-  c.topic = info_sub_.getTopic();
-  return c;
+cbostm::bag::MessageHeader InspectionNode::header_of(const std_msgs::Header& h) {
+  cbostm::bag::MessageHeader out;
+  out.frame_id = h.frame_id;
+  out.sec = h.stamp.sec;
+  out.nsec = h.stamp.nsec;
+  return out;
 }
 
 void InspectionNode::on_depth(const sensor_msgs::Image::ConstPtr& msg) {
-  handle_depth(msg->header, depth_sub_.getTopic(), [&] {
-    DepthInput in;
-    in.width = msg->width;
-    in.height = msg->height;
-    in.step = msg->step;
-    in.encoding = msg->encoding;
-    in.big_endian = msg->is_bigendian != 0;
-    in.data = msg->data.data();
-    in.size = msg->data.size();
-    return in;
+  handle_depth<cbostm::bag::ImageMessage>(msg->header, depth_sub_.getTopic(), [&](cbostm::bag::ImageMessage& m) {
+    m.width = msg->width;
+    m.height = msg->height;
+    m.step = msg->step;
+    m.encoding = msg->encoding;
+    m.big_endian = msg->is_bigendian != 0;
+    m.data = msg->data;
   });
 }
 
 void InspectionNode::on_compressed_depth(const sensor_msgs::CompressedImage::ConstPtr& msg) {
-  handle_depth(msg->header, compressed_sub_.getTopic(), [&] {
-    CompressedDepthInput in;
-    in.format = msg->format;
-    in.data = msg->data.data();
-    in.size = msg->data.size();
-    return in;
-  });
+  handle_depth<cbostm::bag::CompressedImageMessage>(msg->header, compressed_sub_.getTopic(),
+                                                    [&](cbostm::bag::CompressedImageMessage& m) {
+                                                      m.format = msg->format;
+                                                      m.data = msg->data;
+                                                    });
 }
 
-template <class MakeInput>
-void InspectionNode::handle_depth(const std_msgs::Header& header, const std::string& topic, MakeInput make_input) {
+template <class Message, class Fill>
+void InspectionNode::handle_depth(const std_msgs::Header& header, const std::string& topic, Fill fill) {
   const FrameStamp at = stamp_of(topic, header);
   try {
     Eigen::Isometry3d W_T_S;
     std::string why;
     if (!camera_and_pose(header, at, W_T_S, why)) return publish(core_.skip(at, why));
-    auto in = make_input();
-    in.camera = camera();
+    DepthInput<Message> in;
+    in.image.header = header_of(header);
+    fill(in.image);
+    in.camera.header = header_of(camera_info_->header);
+    in.camera.width = camera_info_->width;
+    in.camera.height = camera_info_->height;
+    std::copy(camera_info_->K.begin(), camera_info_->K.end(), in.camera.K);
+    in.camera_topic = info_sub_.getTopic();
     publish(core_.process(in, W_T_S, at));
   } catch (const std::exception& e) {
     // The map could not be written (disk full, a damaged file): nothing of this frame was kept.

@@ -32,14 +32,15 @@ class InspectionNode {
   void on_camera_info(const sensor_msgs::CameraInfo::ConstPtr& msg);
   void on_reload_timer(const ros::WallTimerEvent&);
 
-  // A depth image, plain or compressed: its camera and pose, then the library; never throws.
-  template <class MakeInput>
-  void handle_depth(const std_msgs::Header& header, const std::string& topic, MakeInput make_input);
+  // A depth image, plain or compressed (`fill` copies the message into the library's struct): its
+  // camera and pose, then the library; never throws.
+  template <class Message, class Fill>
+  void handle_depth(const std_msgs::Header& header, const std::string& topic, Fill fill);
+  [[nodiscard]] static cbostm::bag::MessageHeader header_of(const std_msgs::Header& h);
   // The sensor's pose at the message's stamp, or why there is none.
   bool sensor_pose(const std_msgs::Header& header, Eigen::Isometry3d& W_T_S, std::string& why);
   // For a depth image: a CameraInfo seen, and the sensor's pose; else why not, naming the frame.
   bool camera_and_pose(const std_msgs::Header& header, const FrameStamp& at, Eigen::Isometry3d& W_T_S, std::string& why);
-  [[nodiscard]] CameraInput camera() const;  // of the latest CameraInfo
   void publish(const FrameReport& report);
 
   NodeCore core_;

@@ -97,16 +97,12 @@ struct NodeCore::State {
   }
 
   // A depth image with its camera: back-projected, classified and recorded, or skipped with why.
-  FrameReport image(const cbostm::bag::ImageMessage& m, const CameraInput& camera, const Eigen::Isometry3d& W_T_S,
-                    const FrameStamp& at) {
-    cbostm::bag::CameraInfoMessage info;
-    info.width = camera.width;
-    info.height = camera.height;
-    std::copy(std::begin(camera.K), std::end(camera.K), std::begin(info.K));
+  FrameReport image(const cbostm::bag::ImageMessage& m, const cbostm::bag::CameraInfoMessage& camera,
+                    const std::string& camera_topic, const Eigen::Isometry3d& W_T_S, const FrameStamp& at) {
     const cbostm::StreamFrameInfo stream{at.key, at.stamp, config.robot, {}, {}};
     cbostm::Frame frame;
     try {
-      frame = cbostm::bag::image_to_frame(m, info, camera.topic, at.key, limits);
+      frame = cbostm::bag::image_to_frame(m, camera, camera_topic, at.key, limits);
     } catch (const cbostm::Error& e) {
       return answer(pipeline->runner->skip(stream, e.what()), at);
     }
@@ -195,31 +191,20 @@ FrameReport NodeCore::process(const CloudInput& cloud, const Eigen::Isometry3d& 
   return s_->answer(runner.process(frame, W_T_S, info), at);
 }
 
-FrameReport NodeCore::process(const DepthInput& image, const Eigen::Isometry3d& W_T_S, const FrameStamp& at) {
-  cbostm::bag::ImageMessage m;
-  m.header = header_of(at);
-  m.width = image.width;
-  m.height = image.height;
-  m.encoding = image.encoding;
-  m.big_endian = image.big_endian;
-  m.step = image.step;
-  m.data.assign(image.data, image.data + image.size);
-  return s_->image(m, image.camera, W_T_S, at);
+FrameReport NodeCore::process(const DepthInput<cbostm::bag::ImageMessage>& depth, const Eigen::Isometry3d& W_T_S,
+                              const FrameStamp& at) {
+  return s_->image(depth.image, depth.camera, depth.camera_topic, W_T_S, at);
 }
 
-FrameReport NodeCore::process(const CompressedDepthInput& image, const Eigen::Isometry3d& W_T_S,
-                              const FrameStamp& at) {
-  cbostm::bag::CompressedImageMessage m;
-  m.header = header_of(at);
-  m.format = image.format;
-  m.data.assign(image.data, image.data + image.size);
+FrameReport NodeCore::process(const DepthInput<cbostm::bag::CompressedImageMessage>& depth,
+                              const Eigen::Isometry3d& W_T_S, const FrameStamp& at) {
   cbostm::bag::ImageMessage decoded;
   try {
-    decoded = cbostm::bag::decode_compressed_depth(m, at.key, s_->limits);
+    decoded = cbostm::bag::decode_compressed_depth(depth.image, at.key, s_->limits);
   } catch (const cbostm::Error& e) {
     return skip(at, e.what());
   }
-  return s_->image(decoded, image.camera, W_T_S, at);
+  return s_->image(decoded, depth.camera, depth.camera_topic, W_T_S, at);
 }
 
 FrameReport NodeCore::skip(const FrameStamp& at, const std::string& reason) {

@@ -3,6 +3,8 @@
 // templates and the semantic map, fed frames in ROS's layouts, answering in plain values. Its own
 // translation unit because ROS 1's message headers compile only as C++17 and cbostm's as C++20:
 // this header needs the standard library and Eigen alone, and builds as either.
+#include <cbostm/bag/ros_messages.hpp>
+
 #include <Eigen/Geometry>
 
 #include <chrono>
@@ -44,30 +46,14 @@ struct CloudInput {
   std::size_t size = 0;
 };
 
-// The latest sensor_msgs/CameraInfo of a depth topic: its size and K.
-struct CameraInput {
-  std::uint32_t width = 0, height = 0;
-  double K[9] = {};
-  std::string topic;
-};
-
-// A sensor_msgs/Image (depth) and its camera, not owned.
+// A depth image (sensor_msgs/Image, or CompressedImage compressedDepth) and the CameraInfo it is
+// seen with, as the library's plain message structs (cbostm/bag/ros_messages.hpp), the ones the
+// bag reader decodes: a live topic and a recorded bag go through the same code.
+template <class Message>
 struct DepthInput {
-  std::uint32_t width = 0, height = 0, step = 0;
-  std::string encoding;
-  bool big_endian = false;
-  const std::uint8_t* data = nullptr;
-  std::size_t size = 0;
-  CameraInput camera;
-};
-
-// A sensor_msgs/CompressedImage of compressed_depth_image_transport ("16UC1; compressedDepth png")
-// and its camera, not owned: what a robot sends a depth stream over Wi-Fi as.
-struct CompressedDepthInput {
-  std::string format;
-  const std::uint8_t* data = nullptr;
-  std::size_t size = 0;
-  CameraInput camera;
+  Message image;
+  cbostm::bag::CameraInfoMessage camera;
+  std::string camera_topic;
 };
 
 // When and where a frame was taken, and when it came in.
@@ -116,8 +102,10 @@ class NodeCore {
   // Classify one frame seen from W_T_S and record it. Never throws for a bad message: it is
   // skipped with its reason. Throws cbostm::Error only when the map cannot be written.
   FrameReport process(const CloudInput& cloud, const Eigen::Isometry3d& W_T_S, const FrameStamp& at);
-  FrameReport process(const DepthInput& image, const Eigen::Isometry3d& W_T_S, const FrameStamp& at);
-  FrameReport process(const CompressedDepthInput& image, const Eigen::Isometry3d& W_T_S, const FrameStamp& at);
+  FrameReport process(const DepthInput<cbostm::bag::ImageMessage>& depth, const Eigen::Isometry3d& W_T_S,
+                      const FrameStamp& at);
+  FrameReport process(const DepthInput<cbostm::bag::CompressedImageMessage>& depth, const Eigen::Isometry3d& W_T_S,
+                      const FrameStamp& at);
   // A frame refused before it could be classified (e.g. TF cannot place it).
   FrameReport skip(const FrameStamp& at, const std::string& reason);
 
