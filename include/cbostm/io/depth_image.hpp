@@ -2,6 +2,7 @@
 // Depth images (16-bit PNG, 16-bit or float TIFF, PGM P5) and their conversion, with pinhole
 // intrinsics and a depth scale, into the organised frame the rest of the library reads.
 #include <cbostm/core/frame.hpp>
+#include <cbostm/core/pinhole.hpp>
 #include <cbostm/io/frame_io.hpp>
 
 #include <cstddef>
@@ -12,8 +13,6 @@
 #include <vector>
 
 namespace cbostm {
-
-struct PinholeIntrinsics { std::uint32_t width = 0, height = 0; double fx = 0, fy = 0, cx = 0, cy = 0; };
 
 enum class DepthPixel { u16, f32 };
 
