@@ -21,7 +21,7 @@ FrameView::FrameView(const void* data, std::uint32_t width, std::uint32_t height
 }
 
 FrameView::FrameView(const Frame& frame)
-    : W_T_S(frame.W_T_S), source(frame.source), stamp(frame.stamp),
+    : W_T_S(frame.W_T_S), source(frame.source), stamp(frame.stamp), intrinsics(frame.intrinsics),
       data_(reinterpret_cast<const std::byte*>(frame.points.data())) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "a Frame's points are packed floats");
   // A frame whose width x height disagrees with its points (built by hand) is read as its points.
@@ -50,6 +50,7 @@ Frame to_frame(const FrameView& view) {
   if (view.W_T_S) f.W_T_S = *view.W_T_S;
   f.stamp = view.stamp;
   f.source = std::string(view.source);
+  f.intrinsics = view.intrinsics;
   return f;
 }
 

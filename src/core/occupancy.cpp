@@ -369,7 +369,7 @@ const std::vector<Eigen::Vector3i>& search_shifts() {
 std::vector<ShiftedSignature> shifted_signatures(const HalfCellOccupancy& half, std::uint32_t min_points) {
   std::vector<ShiftedSignature> out;
   for (const Eigen::Vector3i& s : search_shifts())
-    out.push_back({s, signature_from_counts(shifted_occupancy(half, s).counts, min_points)});
+    out.push_back({s, signature_from_counts(shifted_occupancy(half, s).counts, min_points), {}});
   return out;
 }
 

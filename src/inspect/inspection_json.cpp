@@ -4,9 +4,44 @@
 
 #include "util/json.hpp"
 
+#include <cmath>
+
 namespace cbostm {
 
 namespace {
+
+// null where the frame or the templates cannot tell what was seen (docs/method.md#visibility).
+void write_visibility(JsonWriter& w, const Classification& c) {
+  w.key("visibility");
+  if (!c.visibility) {
+    w.null();
+    return;
+  }
+  const AreaVisibility& v = *c.visibility;
+  const auto number_or_null = [&](const char* key, double x) {
+    w.key(key);
+    if (std::isfinite(x)) w.value(x);
+    else w.null();
+  };
+  w.begin_object();
+  std::size_t occupied = 0, free = 0, unseen = 0;
+  for (std::size_t i = 0; i < v.sight.size(); ++i) switch (cell_state(c.signature, v.sight, i)) {
+      case CellState::occupied: ++occupied; break;
+      case CellState::free: ++free; break;
+      case CellState::unseen: ++unseen; break;
+    }
+  w.key("cells").begin_object();
+  w.key("occupied").value(occupied).key("free").value(free).key("unseen").value(unseen);
+  w.end_object();
+  w.key("expected").value(v.expected);
+  w.key("seen_share").value(v.seen_share);
+  w.key("hidden_share").value(v.hidden_share);
+  w.key("out_of_view_share").value(v.out_of_view_share);
+  number_or_null("blocker_depth", v.blocker_depth);
+  number_or_null("blocker_gap", v.blocker_gap);
+  w.key("obstructed").value(v.obstructed);
+  w.end_object();
+}
 
 void write_inspection(JsonWriter& w, const ObjectInspection& o, std::string_view file) {
   const Classification& c = o.match;
@@ -34,6 +69,7 @@ void write_inspection(JsonWriter& w, const ObjectInspection& o, std::string_view
     if (o.pose->angle_deg) w.key("angle").value(*o.pose->angle_deg);
   }
   w.key("label_from").value(o.label_from_angle ? "angle" : "templates");
+  write_visibility(w, c);
   w.end_object();
 }
 

@@ -67,6 +67,7 @@ Frame depth_to_frame(const DepthImageView& image, const PinholeIntrinsics& K, do
   frame.width = image.width;
   frame.height = image.height;
   frame.source = std::move(source);
+  frame.intrinsics = K;
   frame.points.resize(std::size_t{image.width} * image.height);
   const Eigen::Vector3f nan = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
   for (std::uint32_t v = 0; v < image.height; ++v) {

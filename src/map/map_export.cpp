@@ -41,6 +41,9 @@ Doc observation_doc(const MapObservation& o) {
   d.set("score", o.score).set("runner_up", o.runner_up.empty() ? Doc() : Doc(o.runner_up));
   d.set("runner_up_score", o.runner_up_score).set("rejected", o.rejected).set("points", o.points);
   d.set("pose", o.pose ? pose_doc(*o.pose) : Doc());
+  const auto optional = [](const std::optional<double>& v) { return v ? Doc(*v) : Doc(); };
+  d.set("seen_share", optional(o.seen_share)).set("hidden_share", optional(o.hidden_share));
+  d.set("blocker_depth", optional(o.blocker_depth));
   if (!o.truth.empty()) d.set("truth", o.truth);
   d.set("frame", o.frame);
   return d;

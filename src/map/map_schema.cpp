@@ -95,7 +95,15 @@ CREATE TABLE attempts (
 );
 )sql";
 
-constexpr std::array<const char*, 3> kMigrations = {kV1, kV2, kV3};
+// Version 4: what the frame saw of the area (docs/method.md#visibility): NULL where it could not
+// tell (an unorganised frame, templates without sight) and in observations made before.
+constexpr const char* kV4 = R"sql(
+ALTER TABLE observations ADD COLUMN seen_share REAL;
+ALTER TABLE observations ADD COLUMN hidden_share REAL;
+ALTER TABLE observations ADD COLUMN blocker_depth REAL;
+)sql";
+
+constexpr std::array<const char*, 4> kMigrations = {kV1, kV2, kV3, kV4};
 
 }  // namespace
 

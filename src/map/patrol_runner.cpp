@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cmath>
 #include <system_error>
 
 namespace cbostm {
@@ -235,6 +236,11 @@ PatrolOutcome PatrolRunner::inspect_and_record(const FrameView& frame, const Eig
         o.points = c.points;
         if (!rec.truth_object.empty() && rec.truth_object == c.object_id) o.truth = rec.truth_label;
         o.pose = r.pose;
+        if (c.visibility) {
+          o.seen_share = c.visibility->seen_share;
+          o.hidden_share = c.visibility->hidden_share;
+          if (std::isfinite(c.visibility->blocker_depth)) o.blocker_depth = c.visibility->blocker_depth;
+        }
         ObjectObservation seen;
         seen.id = map_.add_observation(o);
         seen.object_id = o.object_id;

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <cctype>
 #include <ctime>
 #include <sstream>
@@ -74,7 +75,7 @@ std::string expected_text(const ObjectSpec& o) {
 constexpr const char* kObservationColumns =
     "o.id, o.frame_id, f.path, o.stamp, o.robot, o.object_id, m.model, o.label, o.state, o.score, o.runner_up, "
     "o.runner_up_score, o.rejected, o.points, o.truth, o.x, o.y, o.z, o.roll, o.pitch, o.yaw, o.fitness, o.rmse, "
-    "o.angle_deg FROM observations o JOIN frames f ON f.id = o.frame_id JOIN objects m ON m.id = o.object_id ";
+    "o.angle_deg, o.seen_share, o.hidden_share, o.blocker_depth FROM observations o JOIN frames f ON f.id = o.frame_id JOIN objects m ON m.id = o.object_id ";
 
 MapObservation observation_from(const Statement& s) {
   MapObservation o;
@@ -101,6 +102,9 @@ MapObservation observation_from(const Statement& s) {
     p.angle_deg = s.opt_real(23);
     o.pose = p;
   }
+  o.seen_share = s.opt_real(24);
+  o.hidden_share = s.opt_real(25);
+  o.blocker_depth = s.opt_real(26);
   return o;
 }
 
@@ -246,8 +250,10 @@ std::int64_t SemanticMap::add_frame(const MapFrame& f) {
 std::int64_t SemanticMap::add_observation(const MapObservation& o) {
   Statement s(db_->conn, path_,
               "INSERT INTO observations (frame_id, object_id, stamp, robot, label, state, score, runner_up, "
-              "runner_up_score, rejected, points, truth, x, y, z, roll, pitch, yaw, fitness, rmse, angle_deg) "
-              "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)");
+              "runner_up_score, rejected, points, truth, x, y, z, roll, pitch, yaw, fitness, rmse, angle_deg, seen_share, "
+              "hidden_share, blocker_depth) "
+              "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, "
+              "?22, ?23, ?24)");
   s.bind(1, o.frame_id).bind(2, o.object_id).bind(3, o.stamp).bind(4, o.robot).bind(5, o.label).bind(6, o.state);
   s.bind(7, o.score).bind(8, o.runner_up).bind(9, o.runner_up_score).bind(10, std::int64_t{o.rejected});
   s.bind(11, static_cast<std::int64_t>(o.points)).bind(12, o.truth);
@@ -259,6 +265,13 @@ std::int64_t SemanticMap::add_observation(const MapObservation& o) {
   } else {
     for (int i = 13; i <= 21; ++i) s.bind_null(i);
   }
+  const auto bind_optional = [&s](int i, const std::optional<double>& v) {
+    if (v && std::isfinite(*v)) s.bind(i, *v);
+    else s.bind_null(i);
+  };
+  bind_optional(22, o.seen_share);
+  bind_optional(23, o.hidden_share);
+  bind_optional(24, o.blocker_depth);
   s.run();
   return sqlite3_last_insert_rowid(db_->conn);
 }

@@ -15,6 +15,7 @@ namespace cbostm::detail {
 // How the templates of an object are matched among themselves, from all of them.
 struct SelfMatch {
   bool shifted = false;
+  bool by_sight = false;  // only the known cells count (matches_by_sight)
   double per_half_cell = 0.0;  // the shift penalty, in the score's units
   double one_cell = 0.0;
 };

@@ -1,6 +1,7 @@
 // Everything one object needs to be classified, worked out once from its templates.
 #include <cbostm/match/object_matcher.hpp>
 
+#include "match/known_cells.hpp"
 #include "match/leave_one_out.hpp"
 #include "match/ranking_detail.hpp"
 #include "match/scoring_choice.hpp"
@@ -24,44 +25,106 @@ ObjectMatcher::ObjectMatcher(const ObjectSpec& object, std::vector<const Templat
   const detail::SelfMatch how = detail::self_match(object_, templates_);
   thresholds_shifted_ = how.shifted;
   shift_penalty_ = how.per_half_cell;
+  by_sight_ = how.by_sight;
+  if (by_sight_) expected_ = detail::expected_seen(templates_, object_.grid.cells());
+
   // One leave-one-out pass over `among` gives both an `auto` threshold and the warning about it.
-  const auto automatic = [&](const std::vector<const Template*>& among, double sigma_cells) {
-    const detail::LeaveOneOut loo = detail::same_label_leave_one_out(object_, among, w, how);
-    const auto t = detail::threshold_below(loo, sigma_cells);
-    if (!t) auto_unavailable_ = true;
-    if (auto warning = detail::outlier_warning(loo, object_, sigma_cells))
-      threshold_outlier_ = threshold_outlier_ ? *threshold_outlier_ + "; " + *warning : *warning;
-    return t.value_or(0.0);
-  };
-  thresholds_.assign(object_.labels.size(), 0.0);
-  if (rule.kind == RejectRule::Kind::fixed) thresholds_.assign(object_.labels.size(), rule.threshold);
-  if (rule.kind == RejectRule::Kind::automatic) thresholds_.assign(object_.labels.size(), automatic(templates_, 1.0));
-  for (const RejectRule::PerLabel& p : rule.per_label) {
-    const auto l = static_cast<std::size_t>(std::find(object_.labels.begin(), object_.labels.end(), p.label) -
-                                            object_.labels.begin());
-    if (l == object_.labels.size()) continue;  // the site parser allows listed labels only
-    if (p.kind == RejectRule::Kind::fixed) {
-      thresholds_[l] = p.threshold;
-      continue;
+  const auto thresholds_for = [&](const detail::SelfMatch& as, bool warn) {
+    const auto automatic = [&](const std::vector<const Template*>& among, double sigma_cells) {
+      const detail::LeaveOneOut loo = detail::same_label_leave_one_out(object_, among, w, as);
+      const auto t = detail::threshold_below(loo, sigma_cells);
+      if (!warn) return t.value_or(0.0);
+      if (!t) auto_unavailable_ = true;
+      if (auto warning = detail::outlier_warning(loo, object_, sigma_cells))
+        threshold_outlier_ = threshold_outlier_ ? *threshold_outlier_ + "; " + *warning : *warning;
+      return t.value_or(0.0);
+    };
+    LabelThresholds out(object_.labels.size(), 0.0);
+    if (rule.kind == RejectRule::Kind::fixed) out.assign(object_.labels.size(), rule.threshold);
+    if (rule.kind == RejectRule::Kind::automatic) out.assign(object_.labels.size(), automatic(templates_, 1.0));
+    for (const RejectRule::PerLabel& p : rule.per_label) {
+      const auto l = static_cast<std::size_t>(std::find(object_.labels.begin(), object_.labels.end(), p.label) -
+                                              object_.labels.begin());
+      if (l == object_.labels.size()) continue;  // the site parser allows listed labels only
+      if (p.kind == RejectRule::Kind::fixed) {
+        out[l] = p.threshold;
+        continue;
+      }
+      std::vector<const Template*> own;
+      for (const Template* t : templates_)
+        if (t->label == p.label) own.push_back(t);
+      out[l] = automatic(own, detail::kOwnLabelSigmaCells);
     }
-    std::vector<const Template*> own;
-    for (const Template* t : templates_)
-      if (t->label == p.label) own.push_back(t);
-    thresholds_[l] = automatic(own, detail::kOwnLabelSigmaCells);
+    return out;
+  };
+  thresholds_ = thresholds_for(how, true);
+  if (by_sight_) {
+    detail::SelfMatch plain = how;
+    plain.by_sight = false;
+    plain_thresholds_ = thresholds_for(plain, false);
+  } else {
+    plain_thresholds_ = thresholds_;
   }
 }
 
 Classification ObjectMatcher::classify(const Signature& signature, std::size_t points) const {
-  return classify_signature(signature, points, object_, templates_, thresholds_, weights_.empty() ? nullptr : &weights_);
+  return classify_signature(signature, points, object_, templates_, plain_thresholds_,
+                            weights_.empty() ? nullptr : &weights_);
 }
 
 Classification ObjectMatcher::classify(const HalfCellOccupancy& half) const {
   const AreaOccupancy zero = shifted_occupancy(half, Eigen::Vector3i::Zero());
-  return detail::classify_shifted_as(shifted_signatures(half, object_.min_points), zero.points_in_area, object_, templates_,
-                             thresholds_, weights_.empty() ? nullptr : &weights_, thresholds_shifted_, shift_penalty_);
+  return detail::classify_shifted_as(shifted_signatures(half, object_.min_points), zero.points_in_area, object_,
+                                     templates_, plain_thresholds_, weights_.empty() ? nullptr : &weights_,
+                                     thresholds_shifted_, shift_penalty_);
 }
 
-Classification ObjectMatcher::classify(const FrameView& frame, const Eigen::Isometry3d& W_T_S) const {
+Classification ObjectMatcher::classify(const HalfCellOccupancy& half, const HalfCellSight& sight) const {
+  const std::vector<Eigen::Vector3i> only_zero{Eigen::Vector3i::Zero()};
+  const std::vector<Eigen::Vector3i>& shifts = object_.shift_search ? search_shifts() : only_zero;
+  std::vector<ShiftedSignature> candidates;
+  for (const Eigen::Vector3i& s : shifts) {
+    ShiftedSignature c{s, signature_from_counts(shifted_occupancy(half, s).counts, object_.min_points), {}};
+    if (by_sight_) c.known = detail::known_cells(c.signature, cell_sight(sight, s));
+    candidates.push_back(std::move(c));
+  }
+  const AreaOccupancy zero = shifted_occupancy(half, Eigen::Vector3i::Zero());
+  Classification c = detail::classify_shifted_as(candidates, zero.points_in_area, object_, templates_,
+                                                 by_sight_ ? thresholds_ : plain_thresholds_,
+                                                 weights_.empty() ? nullptr : &weights_,
+                                                 object_.shift_search && thresholds_shifted_, shift_penalty_);
+  if (!by_sight_) return c;
+
+  // What the frame saw of the cells every template saw: the share hidden decides an obstruction,
+  // whatever the best match (a blocker wholly outside the area leaves the visible part matching).
+  AreaVisibility v;
+  v.sight = cell_sight(sight, Eigen::Vector3i::Zero());
+  const Signature& occupied = candidates.front().signature;
+  v.expected = expected_.count();
+  if (v.expected > 0) {
+    const auto share = [&](const Signature& s) { return static_cast<double>(s.count()) / static_cast<double>(v.expected); };
+    const Signature seen = (occupied | v.sight.visible) & expected_;
+    const Signature hidden = ((v.sight.occluded | v.sight.no_return) & expected_).subtract(occupied);
+    const Signature occluded = (v.sight.occluded & expected_).subtract(occupied);
+    v.seen_share = share(seen);
+    v.hidden_share = share(hidden);
+    v.out_of_view_share = std::max(0.0, 1.0 - v.seen_share - v.hidden_share);
+    const Blocker b = blocker_in_front(sight, occluded);
+    v.blocker_depth = b.depth;
+    v.blocker_gap = b.gap;
+    v.obstructed = v.hidden_share > object_.obstructed_above;
+  }
+  if (v.obstructed) c.label = object_.has_label("obstructed") ? std::string("obstructed") : object_.on_reject;
+  c.visibility = std::move(v);
+  return c;
+}
+
+Classification ObjectMatcher::classify(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
+                                       const PinholeIntrinsics* K) const {
+  if (K && object_.visibility) {
+    return classify(count_half_cell_occupancy(frame, W_T_S, object_.area, object_.grid),
+                    look_at_half_cells(frame, *K, W_T_S, object_.area, object_.grid));
+  }
   if (object_.shift_search) return classify(count_half_cell_occupancy(frame, W_T_S, object_.area, object_.grid));
   const AreaOccupancy occ = count_area_occupancy(frame, W_T_S, object_.area, object_.grid);
   return classify(signature_from_counts(occ.counts, object_.min_points), occ.points_in_area);

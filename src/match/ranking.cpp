@@ -96,6 +96,8 @@ Classification classify_shifted(const std::vector<ShiftedSignature>& candidates,
 
 namespace detail {
 
+const Signature* known_of(const ShiftedSignature& s) { return s.known.size() ? &s.known : nullptr; }
+
 // classify_shifted with how the templates were matched among themselves (self_match) given, so
 // that ObjectMatcher works it out once per load rather than per frame.
 Classification classify_shifted_as(const std::vector<ShiftedSignature>& candidates, std::size_t points,
@@ -110,7 +112,7 @@ Classification classify_shifted_as(const std::vector<ShiftedSignature>& candidat
                                       std::pair<double, std::size_t> best{-1.0, 0};
                                       for (std::size_t i = 0; i < candidates.size(); ++i) {
                                         const double v = match_score(candidates[i].signature, t.bits, object.scoring,
-                                                                     weights) -
+                                                                     weights, known_of(candidates[i])) -
                                                           per_half_cell * candidates[i].shift.cwiseAbs().sum();
                                         if (v > best.first) best = {v, i};
                                       }
@@ -119,6 +121,7 @@ Classification classify_shifted_as(const std::vector<ShiftedSignature>& candidat
                                     });
   c.signature = candidates[k].signature;
   c.shift = candidates[k].shift;
+  c.known = candidates[k].known;
   if (thresholds_shifted) {
     // The templates were matched among themselves shifted too, so the threshold is of such scores.
     c.rejected = c.score < c.threshold;
@@ -128,12 +131,12 @@ Classification classify_shifted_as(const std::vector<ShiftedSignature>& candidat
     // alone is met by that label's templates alone.
     const auto zero = std::find_if(candidates.begin(), candidates.end(),
                                    [](const ShiftedSignature& s) { return s.shift.isZero(); });
-    const Signature& unshifted = zero != candidates.end() ? zero->signature : candidates[k].signature;
+    const ShiftedSignature& unshifted = zero != candidates.end() ? *zero : candidates[k];
     const bool own_label = !object.reject_below.per_label.empty();
     double plain = 0.0;
     for (const Template* t : templates)
       if (own_label ? t->label == c.best_match : object.has_label(t->label))
-        plain = std::max(plain, match_score(unshifted, t->bits, object.scoring, weights));
+        plain = std::max(plain, match_score(unshifted.signature, t->bits, object.scoring, weights, known_of(unshifted)));
     c.rejected = plain < c.threshold;
   }
   c.label = c.rejected ? object.on_reject : c.best_match;

@@ -5,6 +5,9 @@
 
 namespace cbostm::detail {
 
+// The candidate's mask of known cells for match_score, or null where every cell counts.
+[[nodiscard]] const Signature* known_of(const ShiftedSignature& s);
+
 [[nodiscard]] Classification classify_shifted_as(const std::vector<ShiftedSignature>& candidates, std::size_t points,
                                                  const ObjectSpec& object, const std::vector<const Template*>& templates,
                                                  const LabelThresholds& thresholds, const VoxelWeights* weights,

@@ -1,7 +1,9 @@
 #include <cbostm/match/recorder.hpp>
 
 #include <cbostm/core/error.hpp>
+#include <cbostm/core/frame_camera.hpp>
 #include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/visibility.hpp>
 
 #include <fmt/core.h>
 
@@ -25,6 +27,10 @@ Template record_template(const Frame& frame, const Eigen::Isometry3d& W_T_S, con
   t.recorded_at = recorded_at;
   t.points = occ.points_in_area;
   t.bits = signature_from_counts(occ.counts, object.min_points);
+  // What the frame saw of each cell, so frames can later be matched on what both saw.
+  if (object.visibility)
+    if (const auto K = frame_camera(frame))
+      t.sight = cell_sight(look_at_half_cells(frame, *K, W_T_S, object.area, object.grid));
   if (object.shift_search) {
     const HalfCellOccupancy half = count_half_cell_occupancy(frame.points, W_T_S, object.area, object.grid);
     for (const ShiftedSignature& s : shifted_signatures(half, object.min_points))

@@ -54,25 +54,49 @@ VoxelWeights learn_voxel_weights(const ObjectSpec& object, const std::vector<con
   return detail::weights_from_occupancy(detail::count_label_occupancy(object, templates));
 }
 
-double match_score(const Signature& s, const Signature& t, Scoring scoring, const VoxelWeights* weights) {
+double match_score(const Signature& s, const Signature& t, Scoring scoring, const VoxelWeights* weights,
+                   const Signature* known) {
   if (s.size() != t.size() || s.size() == 0) return 0.0;
+  if (known && known->size() != s.size()) known = nullptr;
+  const auto& ws = s.words();
+  const auto& wt = t.words();
+  // Cells the frame could not see count for nothing, either way (docs/method.md#visibility).
+  const auto mask = [&](std::size_t k) { return known ? known->words()[k] : ~std::uint64_t{0}; };
+  const std::size_t tail = s.size() % 64;
+  const auto in_range = [&](std::size_t k) {
+    return k + 1 == ws.size() && tail ? (std::uint64_t{1} << tail) - 1 : ~std::uint64_t{0};
+  };
   if (scoring == Scoring::jaccard) {
-    const std::size_t u = union_bits(s, t);
-    return u == 0 ? 1.0 : static_cast<double>(common_bits(s, t)) / static_cast<double>(u);
+    std::size_t both = 0, either = 0;
+    for (std::size_t k = 0; k < ws.size(); ++k) {
+      both += static_cast<std::size_t>(std::popcount(ws[k] & wt[k] & mask(k)));
+      either += static_cast<std::size_t>(std::popcount((ws[k] | wt[k]) & mask(k)));
+    }
+    return either == 0 ? 1.0 : static_cast<double>(both) / static_cast<double>(either);
   }
   if (scoring == Scoring::discriminative && weights && weights->size() == s.size()) {
     // Visit only the differing bits: there are few of them when it matters.
     double total = 0.0;
-    for (float w : *weights) total += w;
+    if (!known) {
+      for (float w : *weights) total += w;
+    } else {
+      for (std::size_t k = 0; k < ws.size(); ++k)
+        for (std::uint64_t x = mask(k) & in_range(k); x; x &= x - 1)
+          total += (*weights)[k * 64 + static_cast<std::size_t>(std::countr_zero(x))];
+    }
     double differ = 0.0;
-    const auto& ws = s.words();
-    const auto& wt = t.words();
     for (std::size_t k = 0; k < ws.size(); ++k)
-      for (std::uint64_t x = ws[k] ^ wt[k]; x; x &= x - 1)
+      for (std::uint64_t x = (ws[k] ^ wt[k]) & mask(k); x; x &= x - 1)
         differ += (*weights)[k * 64 + static_cast<std::size_t>(std::countr_zero(x))];
     return total > 0.0 ? 1.0 - differ / total : 1.0;
   }
-  return static_cast<double>(agreeing_bits(s, t)) / static_cast<double>(s.size());
+  if (!known) return static_cast<double>(agreeing_bits(s, t)) / static_cast<double>(s.size());
+  std::size_t counted = 0, differ = 0;
+  for (std::size_t k = 0; k < ws.size(); ++k) {
+    counted += static_cast<std::size_t>(std::popcount(mask(k) & in_range(k)));
+    differ += static_cast<std::size_t>(std::popcount((ws[k] ^ wt[k]) & mask(k)));
+  }
+  return counted == 0 ? 1.0 : 1.0 - static_cast<double>(differ) / static_cast<double>(counted);
 }
 
 }  // namespace cbostm

@@ -2,6 +2,7 @@
 
 #include <cbostm/match/classifier.hpp>
 
+#include "match/known_cells.hpp"
 #include "match/voxel_weights.hpp"
 
 #include <fmt/core.h>
@@ -17,6 +18,7 @@ constexpr std::array<Scoring, 3> kCandidates{Scoring::agreement, Scoring::jaccar
 // Of `usable`, how many are labelled right by their best-scoring other template under `scoring`.
 std::size_t leave_one_out_right(const ObjectSpec& object, const std::vector<const Template*>& usable,
                                 Scoring scoring) {
+  const bool by_sight = detail::matches_by_sight(object, usable);
   // The discriminative weights are learnt without the held-out template, as they would be without
   // its frame: its bits come out of its label's counts.
   const detail::LabelOccupancy all =
@@ -33,11 +35,13 @@ std::size_t leave_one_out_right(const ObjectSpec& object, const std::vector<cons
         if (held_out->bits.test(i)) without.occupied[l][i] -= 1.0;
       weights = detail::weights_from_occupancy(without);
     }
+    const std::optional<Signature> known = by_sight ? detail::template_known(*held_out) : std::nullopt;
     const Template* best = nullptr;
     double best_score = -1.0;
     for (const Template* t : usable) {
       if (t == held_out) continue;
-      const double s = match_score(held_out->bits, t->bits, scoring, weights.empty() ? nullptr : &weights);
+      const double s = match_score(held_out->bits, t->bits, scoring, weights.empty() ? nullptr : &weights,
+                                   known ? &*known : nullptr);
       if (s > best_score) {
         best_score = s;
         best = t;

@@ -160,8 +160,8 @@ PoseSpec parse_pose(const yaml::Reader& r, const YAML::Node& node) {
 
 ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
   r.expect_map(node, "object", {"id", "model", "area", "grid", "labels", "min_points", "min_area_points",
-                                "reject_below", "on_reject", "score", "shift_search", "states", "expect", "hinge",
-                                "pose"});
+                                "reject_below", "on_reject", "score", "shift_search", "visibility",
+                                "obstructed_above", "states", "expect", "hinge", "pose"});
   ObjectSpec o;
   o.line = r.line(node);
   o.id = r.string(node, "id");
@@ -238,6 +238,12 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
   }
   // No limit of its own: kMaxGridCells already keeps its half-cell counts under 17 M.
   if (node["shift_search"].IsDefined()) o.shift_search = r.boolean(node, "shift_search");
+  if (node["visibility"].IsDefined()) o.visibility = r.boolean(node, "visibility");
+  if (node["obstructed_above"].IsDefined()) {
+    o.obstructed_above = r.number(node, "obstructed_above");
+    if (!(o.obstructed_above >= 0.0 && o.obstructed_above <= 1.0))
+      r.fail(node["obstructed_above"], "obstructed_above", fmt::format("{} is outside [0, 1]", o.obstructed_above));
+  }
   if (const YAML::Node st = node["states"]; st.IsDefined()) {
     if (!st.IsMap()) r.fail(st, "states", "expected a map label -> state, e.g. { open_45: open }");
     for (const auto& kv : st) {

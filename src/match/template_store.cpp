@@ -2,6 +2,7 @@
 
 #include <cbostm/core/error.hpp>
 #include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/visibility.hpp>
 #include <cbostm/match/site.hpp>
 
 #include "util/atomic_file.hpp"
@@ -20,14 +21,18 @@
 namespace cbostm {
 namespace {
 
-// Version 2 added `checksum`; version 1 files (no checksum) still load (docs/templates.md).
-constexpr std::string_view kFormat = "cbostm-template/2";
+// Version 3 added `sight`, version 2 `checksum`; files of versions 1 (no checksum) and 2 (no
+// sight) still load (docs/templates.md).
+constexpr std::string_view kFormat = "cbostm-template/3";
+constexpr std::string_view kFormatV2 = "cbostm-template/2";
 constexpr std::string_view kFormatV1 = "cbostm-template/1";
 
 // FNV-1a (64 bit) over what decides a match: object, label, robot, grid, fingerprint, the number
 // of occupied cells and every bit of `bits` and `shifted`. Informational keys (source,
 // recorded_at, points, reference) are left out. It finds damage (a flipped bit, a truncated or
 // hand-edited file), not an attacker who can write the store, who could recompute it.
+char sight_digit(Sight s);
+
 std::string template_checksum(const Template& t) {
   std::uint64_t h = 14695981039346656037ULL;
   const auto feed = [&h](std::string_view text) {
@@ -47,43 +52,76 @@ std::string template_checksum(const Template& t) {
   };
   feed_bits(t.bits);
   for (const Signature& s : t.shifted) feed_bits(s);
+  if (t.sight) {  // version 3: a version 2 file, which has none, keeps its checksum
+    std::string digits(t.sight->size(), '0');
+    for (std::size_t i = 0; i < digits.size(); ++i) digits[i] = sight_digit(t.sight->at(i));
+    feed("sight\n");
+    feed(digits);
+  }
   return fmt::format("fnv1a64:{:016x}", h);
 }
 
-std::string format_bits(const Signature& bits, const GridShape& g, std::string_view indent = "  ") {
+// One line per z layer, rows y = 0.. separated by spaces, x from left to right; `digit(i)` gives
+// cell i's character.
+template <typename Digit>
+std::string format_layers(const GridShape& g, Digit digit, std::string_view indent) {
   std::string out;
   for (int z = 0; z < g.nz; ++z) {
     out += indent;
     out += "- \"";
     for (int y = 0; y < g.ny; ++y) {
       if (y > 0) out += ' ';
-      for (int x = 0; x < g.nx; ++x) out += bits.test(g.index(x, y, z)) ? '1' : '0';
+      for (int x = 0; x < g.nx; ++x) out += digit(g.index(x, y, z));
     }
     out += "\"\n";
   }
   return out;
 }
 
-Signature parse_bits(const yaml::Reader& r, const YAML::Node& node, const GridShape& g) {
+std::string format_bits(const Signature& bits, const GridShape& g, std::string_view indent = "  ") {
+  return format_layers(g, [&](std::size_t i) { return bits.test(i) ? '1' : '0'; }, indent);
+}
+
+char sight_digit(Sight s) { return static_cast<char>('0' + static_cast<int>(s)); }
+
+std::string format_sight(const CellSight& sight, const GridShape& g) {
+  return format_layers(g, [&](std::size_t i) { return sight_digit(sight.at(i)); }, "  ");
+}
+
+// The digits of format_layers, each checked to lie in '0'..`highest`; calls `cell(i, digit)`.
+template <typename Cell>
+void parse_layers(const yaml::Reader& r, const YAML::Node& node, const GridShape& g, const char* key, char highest,
+                  Cell cell) {
   if (!node.IsSequence() || node.size() != static_cast<std::size_t>(g.nz))
-    r.fail(node, "bits", fmt::format("expected {} layers (one per z), found {}", g.nz, node.IsSequence() ? node.size() : 0));
-  Signature s(g.cells());
+    r.fail(node, key, fmt::format("expected {} layers (one per z), found {}", g.nz, node.IsSequence() ? node.size() : 0));
   for (int z = 0; z < g.nz; ++z) {
     const YAML::Node layer = node[static_cast<std::size_t>(z)];
-    const std::string text = r.as_string(layer, "bits");
+    const std::string text = r.as_string(layer, key);
     const std::size_t expected = static_cast<std::size_t>(g.ny) * (g.nx + 1) - 1;
     if (text.size() != expected)
-      r.fail(layer, "bits", fmt::format("layer z={} must be {} rows of {} digits separated by spaces", z, g.ny, g.nx));
+      r.fail(layer, key, fmt::format("layer z={} must be {} rows of {} digits separated by spaces", z, g.ny, g.nx));
     for (int y = 0; y < g.ny; ++y) {
       for (int x = 0; x < g.nx; ++x) {
         const char c = text[static_cast<std::size_t>(y) * (g.nx + 1) + x];
-        if (c != '0' && c != '1') r.fail(layer, "bits", fmt::format("layer z={}: '{}' is not 0 or 1", z, c));
-        if (c == '1') s.set(g.index(x, y, z));
+        if (c < '0' || c > highest)
+          r.fail(layer, key, fmt::format("layer z={}: '{}' is not a digit 0..{}", z, c, highest));
+        cell(g.index(x, y, z), c);
       }
       if (y + 1 < g.ny && text[static_cast<std::size_t>(y) * (g.nx + 1) + g.nx] != ' ')
-        r.fail(layer, "bits", fmt::format("layer z={}: rows must be separated by one space", z));
+        r.fail(layer, key, fmt::format("layer z={}: rows must be separated by one space", z));
     }
   }
+}
+
+Signature parse_bits(const yaml::Reader& r, const YAML::Node& node, const GridShape& g) {
+  Signature s(g.cells());
+  parse_layers(r, node, g, "bits", '1', [&](std::size_t i, char c) { s.set(i, c == '1'); });
+  return s;
+}
+
+CellSight parse_sight(const yaml::Reader& r, const YAML::Node& node, const GridShape& g) {
+  CellSight s{Signature(g.cells()), Signature(g.cells()), Signature(g.cells())};
+  parse_layers(r, node, g, "sight", '3', [&](std::size_t i, char c) { s.set(i, static_cast<Sight>(c - '0')); });
   return s;
 }
 
@@ -105,11 +143,12 @@ Template read_template_file(const std::filesystem::path& path) {
   const yaml::Reader r(path);
   if (!root.IsDefined() || root.IsNull()) throw Error(fmt::format("{}: the template file is empty", path.string()));
   r.expect_map(root, "template", {"format", "object", "label", "robot", "grid", "fingerprint", "source", "recorded_at",
-                                  "points", "occupied", "checksum", "bits", "shifted", "reference"});
+                                  "points", "occupied", "checksum", "bits", "shifted", "sight", "reference"});
   const std::string format = r.string(root, "format");
-  if (format != kFormat && format != kFormatV1)
+  if (format != kFormat && format != kFormatV2 && format != kFormatV1)
     r.fail(root["format"], "format",
-           fmt::format("'{}' is not {} or {} (re-record the template)", yaml::excerpt(format), kFormat, kFormatV1));
+           fmt::format("'{}' is not {}, {} or {} (re-record the template)", yaml::excerpt(format), kFormat, kFormatV2,
+                       kFormatV1));
   Template t;
   t.file = path;
   t.object_id = r.string(root, "object");
@@ -148,6 +187,11 @@ Template read_template_file(const std::filesystem::path& path) {
       t.shifted.push_back(parse_bits(r, r.required(sh[i], "bits"), t.grid));
     }
   }
+  if (const YAML::Node sight = root["sight"]; sight.IsDefined()) {
+    if (format != kFormat)
+      r.fail(sight, "sight", fmt::format("{} files have none; the format line was edited", yaml::excerpt(format)));
+    t.sight = parse_sight(r, sight, t.grid);
+  }
   if (root["reference"].IsDefined()) {
     const std::filesystem::path ref = r.string(root, "reference");
     t.reference = ref.is_absolute() ? ref : path.parent_path() / ref;
@@ -156,7 +200,7 @@ Template read_template_file(const std::filesystem::path& path) {
   if (static_cast<std::size_t>(r.integer(root, "occupied")) != t.bits.count())
     r.fail(root["occupied"], "occupied", fmt::format("says {} but bits hold {} occupied cells (file damaged?)",
                                                      r.integer(root, "occupied"), t.bits.count()));
-  if (format == kFormat) {
+  if (format != kFormatV1) {
     const std::string written = r.string(root, "checksum");
     if (const std::string actual = template_checksum(t); written != actual)
       r.fail(root["checksum"], "checksum",
@@ -202,6 +246,13 @@ void write_template_file(const std::filesystem::path& path, const Template& t) {
       text += fmt::format("  - shift: [{}, {}]\n    bits:\n", shifts[i + 1].x(), shifts[i + 1].y());
       text += format_bits(t.shifted[i], t.grid, "      ");
     }
+  }
+  if (t.sight) {
+    if (t.sight->size() != t.grid.cells())
+      throw Error(fmt::format("{}: template has {} cells of sight for a {}x{}x{} grid", path.string(), t.sight->size(),
+                              t.grid.nx, t.grid.ny, t.grid.nz));
+    text += "# how each cell was seen: 3 visible (the rays reached it), 2 no return, 1 occluded, 0 out of view\n";
+    text += "sight:\n" + format_sight(*t.sight, t.grid);
   }
   write_file_atomically(path, text);
 }

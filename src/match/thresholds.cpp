@@ -1,6 +1,7 @@
 // The `auto` reject threshold: leave-one-out matches of an object's templates among themselves.
 #include <cbostm/match/rejection.hpp>
 
+#include "match/known_cells.hpp"
 #include "match/leave_one_out.hpp"
 
 #include <cbostm/core/occupancy.hpp>
@@ -23,7 +24,13 @@ double median_of(std::vector<double> v) {
 // Agreement counts every cell, so one voxel is 1/N of it; Jaccard counts the occupied ones only, so
 // one voxel of a template with k occupied is about 1/k (a sparse window frame: 1/60, not 1/350).
 double one_voxel_of_score(const ObjectSpec& object, const std::vector<const Template*>& templates) {
-  const double all = 1.0 / static_cast<double>(std::max<std::size_t>(object.grid.cells(), 1));
+  double all = 1.0 / static_cast<double>(std::max<std::size_t>(object.grid.cells(), 1));
+  if (object.scoring != Scoring::jaccard && detail::matches_by_sight(object, templates)) {
+    // Matched by sight, a score counts the known cells only: one is 1/k of it, k the templates' median.
+    std::vector<double> known;
+    for (const Template* t : templates) known.push_back(static_cast<double>(detail::template_known(*t)->count()));
+    all = std::max(all, 1.0 / std::max(median_of(known), 1.0));
+  }
   if (object.scoring != Scoring::jaccard || templates.empty()) return all;
   std::vector<double> occupied;
   for (const Template* t : templates) occupied.push_back(static_cast<double>(t->bits.count()));
@@ -48,11 +55,14 @@ namespace {
 // Template t against u, as a frame recorded as t would score against u.
 double template_score(const Template& t, const Template& u, const ObjectSpec& object, const VoxelWeights* weights,
                       const SelfMatch& how) {
-  double best = match_score(t.bits, u.bits, object.scoring, weights);
+  // t's cells known at zero shift stand for its shifted reads too: half a cell moves them little.
+  const std::optional<Signature> known = how.by_sight ? template_known(t) : std::nullopt;
+  const Signature* mask = known ? &*known : nullptr;
+  double best = match_score(t.bits, u.bits, object.scoring, weights, mask);
   if (!how.shifted) return best;
   const auto& shifts = search_shifts();
   for (std::size_t i = 0; i < t.shifted.size(); ++i)
-    best = std::max(best, match_score(t.shifted[i], u.bits, object.scoring, weights) -
+    best = std::max(best, match_score(t.shifted[i], u.bits, object.scoring, weights, mask) -
                               how.per_half_cell * shifts[i + 1].cwiseAbs().sum());
   return best;
 }
@@ -61,7 +71,8 @@ double template_score(const Template& t, const Template& u, const ObjectSpec& ob
 
 SelfMatch self_match(const ObjectSpec& object, const std::vector<const Template*>& templates) {
   const double one_cell = one_voxel_of_score(object, templates);
-  return {matched_shifted(object, templates), kShiftPenaltyVoxels * one_cell, one_cell};
+  return {matched_shifted(object, templates), matches_by_sight(object, templates), kShiftPenaltyVoxels * one_cell,
+          one_cell};
 }
 
 LeaveOneOut same_label_leave_one_out(const ObjectSpec& object, const std::vector<const Template*>& templates,

@@ -88,7 +88,7 @@ TEST(Templates, DamagedFilesAreRefusedWithFileAndLine) {
   EXPECT_NE(msg.find("occupied"), std::string::npos) << msg;
   msg = error_of([&] { (void)cbostm::read_template_file(with("0", "2")); });
   EXPECT_NE(msg.find("bad.yaml:"), std::string::npos) << msg;
-  msg = error_of([&] { (void)cbostm::read_template_file(with("format: cbostm-template/2", "format: other/9")); });
+  msg = error_of([&] { (void)cbostm::read_template_file(with("format: cbostm-template/3", "format: other/9")); });
   EXPECT_NE(msg.find("format"), std::string::npos) << msg;
   msg = error_of([&] { (void)cbostm::read_template_file(with("grid: [7, 5, 10]", "grid: [7, 5, 9]")); });
   EXPECT_NE(msg.find("expected 9 layers"), std::string::npos) << msg;

@@ -109,7 +109,7 @@ class TemplateIntegrity : public ::testing::Test {
 };
 
 TEST_F(TemplateIntegrity, WrittenWithAChecksumThatReadsBack) {
-  EXPECT_TRUE(has(good_, "format: cbostm-template/2\n")) << good_;
+  EXPECT_TRUE(has(good_, "format: cbostm-template/3\n")) << good_;
   EXPECT_TRUE(has(good_, "checksum: \"fnv1a64:")) << good_;
   EXPECT_EQ(read_error(good_), "(no error)");
 }
@@ -141,10 +141,10 @@ TEST_F(TemplateIntegrity, AKeyGivenTwiceIsRefused) {
 TEST_F(TemplateIntegrity, Version1FilesWithoutAChecksumStillLoad) {
   const auto from = good_.find("checksum:");
   std::string v1 = good_.substr(0, from) + good_.substr(good_.find('\n', from) + 1);
-  v1 = replaced(v1, "cbostm-template/2", "cbostm-template/1");
+  v1 = replaced(v1, "cbostm-template/3", "cbostm-template/1");
   EXPECT_EQ(read_error(v1), "(no error)");
   // but not a version 2 file relabelled as version 1 to dodge its checksum
-  EXPECT_TRUE(has(read_error(replaced(good_, "cbostm-template/2", "cbostm-template/1")), "checksum:"));
+  EXPECT_TRUE(has(read_error(replaced(good_, "cbostm-template/3", "cbostm-template/1")), "checksum:"));
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #pragma once
 // A depth frame as it comes off disk or out of the simulator.
+#include <cbostm/core/pinhole.hpp>
+
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
@@ -24,6 +26,9 @@ struct Frame {
   std::optional<double> stamp;
   // Where the frame came from, for messages.
   std::string source;
+  // The camera whose pixels the points are, when the source says (a depth image and its
+  // intrinsics, a simulated frame); organised frames without it have theirs estimated.
+  std::optional<PinholeIntrinsics> intrinsics;
 
   [[nodiscard]] bool organised() const { return height > 1; }
   [[nodiscard]] std::size_t size() const { return points.size(); }

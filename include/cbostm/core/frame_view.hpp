@@ -70,6 +70,9 @@ class FrameView {
   std::string_view source;
   // Time of capture, seconds since the Unix epoch, where the source knows it.
   std::optional<double> stamp;
+  // The pinhole camera whose pixels the points of an organised view are, where the source knows it
+  // (a depth image's camera_info); see frame_camera().
+  std::optional<PinholeIntrinsics> intrinsics;
 
  private:
   const std::byte* data_ = nullptr;

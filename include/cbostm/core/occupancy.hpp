@@ -64,6 +64,8 @@ struct HalfCellOccupancy {
 struct ShiftedSignature {
   Eigen::Vector3i shift = Eigen::Vector3i::Zero();
   Signature signature;
+  // The cells the frame could tell about at this shift (visibility.hpp, known_cells); empty: all.
+  Signature known;
 };
 
 // The shift search's placements: x and y each at -1, 0 and +1 half cell (9), zero first. Shifts

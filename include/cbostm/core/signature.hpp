@@ -26,12 +26,29 @@ class Signature {
     return n;
   }
   [[nodiscard]] const std::vector<std::uint64_t>& words() const { return words_; }
+  // Cell-wise set operations with a signature of the same size (the smaller size bounds them).
+  Signature& operator|=(const Signature& o) {
+    for (std::size_t k = 0; k < words_.size() && k < o.words_.size(); ++k) words_[k] |= o.words_[k];
+    return *this;
+  }
+  Signature& operator&=(const Signature& o) {
+    for (std::size_t k = 0; k < words_.size(); ++k) words_[k] &= k < o.words_.size() ? o.words_[k] : 0;
+    return *this;
+  }
+  // Clears the cells set in `o`.
+  Signature& subtract(const Signature& o) {
+    for (std::size_t k = 0; k < words_.size() && k < o.words_.size(); ++k) words_[k] &= ~o.words_[k];
+    return *this;
+  }
   friend bool operator==(const Signature&, const Signature&) = default;
 
  private:
   std::size_t bits_ = 0;
   std::vector<std::uint64_t> words_;  // bits past size() are always 0
 };
+
+[[nodiscard]] inline Signature operator|(Signature a, const Signature& b) { return a |= b; }
+[[nodiscard]] inline Signature operator&(Signature a, const Signature& b) { return a &= b; }
 
 // Bits on which a and b agree (1-1 and 0-0). Both must have the same size.
 [[nodiscard]] inline std::size_t agreeing_bits(const Signature& a, const Signature& b) {

@@ -46,6 +46,9 @@ struct MapObservation {
   std::size_t points = 0;
   std::string truth;  // the label the frame's truth sidecar gives, empty if none
   std::optional<PoseEstimate> pose;
+  // What the frame saw of the area (AreaVisibility); nullopt where it could not tell.
+  std::optional<double> seen_share, hidden_share;
+  std::optional<double> blocker_depth;  // [m] optical depth of what hid it; nullopt if nothing in front did
 };
 
 struct MapAlert {
@@ -82,7 +85,7 @@ struct MapCounts {
 
 class SemanticMap {
  public:
-  static constexpr int kSchemaVersion = 3;
+  static constexpr int kSchemaVersion = 4;
   enum class Access { read_write, read_only };
 
   // Opens (read_write: creates) the database and migrates it to kSchemaVersion. Throws

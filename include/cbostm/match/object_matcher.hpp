@@ -2,6 +2,8 @@
 // One object's matching, worked out once from its templates.
 #include <cbostm/core/frame_view.hpp>
 #include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/pinhole.hpp>
+#include <cbostm/core/visibility.hpp>
 #include <cbostm/match/classification.hpp>
 #include <cbostm/match/rejection.hpp>
 
@@ -21,9 +23,19 @@ class ObjectMatcher {
   [[nodiscard]] Classification classify(const Signature& signature, std::size_t points) const;
   // With the shift search, from the half-cell counts of the area (whatever the site says).
   [[nodiscard]] Classification classify(const HalfCellOccupancy& half) const;
+  // From the half-cell counts and what the frame saw of them (look_at_half_cells): shifts searched
+  // as the site says; where the templates carry their sight too (matches_by_sight()), only the
+  // cells the frame could tell about are compared, and an area hidden beyond the object's
+  // obstructed_above is reported obstructed (Classification::visibility).
+  [[nodiscard]] Classification classify(const HalfCellOccupancy& half, const HalfCellSight& sight) const;
   // Registers, crops, voxelises and classifies in one go; searches shifts when the object's
-  // shift_search is on.
-  [[nodiscard]] Classification classify(const FrameView& frame, const Eigen::Isometry3d& W_T_S) const;
+  // shift_search is on. With `K`, the camera of an organised frame, it also looks at what the
+  // frame saw of the area (the overload above).
+  [[nodiscard]] Classification classify(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
+                                        const PinholeIntrinsics* K = nullptr) const;
+
+  // Every template carries its sight and the object has visibility on (see classify).
+  [[nodiscard]] bool matches_by_sight() const { return by_sight_; }
 
   // The object as the site gives it, but with `scoring` resolved (never Scoring::automatic).
   [[nodiscard]] const ObjectSpec& object() const { return object_; }
@@ -44,7 +56,10 @@ class ObjectMatcher {
   std::optional<std::string> choice_;
   std::vector<const Template*> templates_;
   VoxelWeights weights_;
-  LabelThresholds thresholds_;
+  LabelThresholds thresholds_;        // of scores as the templates are matched (by sight where they can be)
+  LabelThresholds plain_thresholds_;  // of scores over every cell, for frames that cannot tell what they saw
+  bool by_sight_ = false;
+  Signature expected_;  // the cells (nearly) every template saw
   bool thresholds_shifted_ = false;  // worked out from shifted template matches (every template has its reads)
   double shift_penalty_ = 0.0;       // per half cell, in the score's units
   bool auto_unavailable_ = false;

@@ -16,8 +16,10 @@ using VoxelWeights = std::vector<float>;
 
 // Score of signature `s` against template bits `t` (same size) under `scoring`, in [0, 1].
 // Scoring::discriminative needs `weights` (one per bit); without them it is the agreement score, as
-// is Scoring::automatic (ObjectMatcher resolves it first).
+// is Scoring::automatic (ObjectMatcher resolves it first). With `known` (same size), only the cells
+// set in it count: the cells the frame could tell about (known_cells); the others are left out of
+// both sides of every ratio.
 [[nodiscard]] double match_score(const Signature& s, const Signature& t, Scoring scoring,
-                                 const VoxelWeights* weights = nullptr);
+                                 const VoxelWeights* weights = nullptr, const Signature* known = nullptr);
 
 }  // namespace cbostm

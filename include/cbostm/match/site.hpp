@@ -103,6 +103,15 @@ struct ObjectSpec {
   // Match at the area moved by -1/0/+1 half cell along its x and y too, keeping each template's
   // best (site file key `shift_search`): absorbs a few centimetres of localisation error.
   bool shift_search = true;
+  // Match only the cells the frame saw (site file key `visibility`): needs an organised frame and
+  // templates recorded with their sight (docs/method.md#visibility); off, every cell counts, as in
+  // the seed's method.
+  bool visibility = true;
+  // Of the cells every template saw, the share a frame may not see before the object is reported
+  // obstructed (its `obstructed` label, or on_reject) whatever the best match (site file key
+  // `obstructed_above`, in [0, 1]; 1 turns the finding off).
+  double obstructed_above = kDefaultObstructedAbove;
+  static constexpr double kDefaultObstructedAbove = 0.3;
   // The object state estimator: label -> state (site file key `states`); a label not listed is its own state.
   std::map<std::string, std::string> states;
   std::optional<Expectation> expect;

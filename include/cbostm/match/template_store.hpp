@@ -2,10 +2,12 @@
 // Recorded templates: one human-readable YAML file each, in a directory. Format in docs/templates.md.
 #include <cbostm/core/area.hpp>
 #include <cbostm/core/signature.hpp>
+#include <cbostm/core/visibility.hpp>
 
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,9 @@ struct Template {
   // occupancy.hpp): what the shift search would have read, so that the `auto` threshold can be
   // worked out from shifted matches as frames are scored. Empty in templates recorded without it.
   std::vector<Signature> shifted;
+  // How the recorded frame saw each cell, at zero shift (visibility.hpp): what the frame could tell
+  // about it. None in templates recorded from an unorganised frame or before format 3.
+  std::optional<CellSight> sight;
   // Optional reference cloud of the object for pose estimation: a PCD of the cropped points in the
   // world frame, stored beside the template file (relative path in the file, absolute here).
   std::filesystem::path reference;
