@@ -2,7 +2,7 @@
 # files) is private to the library and built here, the bottom of every component.
 cbostm_add_component(core
   SOURCES
-    area.cpp error.cpp frame_view.cpp hinge.cpp occupancy.cpp rotation.cpp
+    area.cpp error.cpp frame_view.cpp hinge.cpp intrinsics_estimate.cpp occupancy.cpp projection.cpp rotation.cpp
     ../util/atomic_file.cpp ../util/json.cpp
   PUBLIC Eigen3::Eigen
   PRIVATE fmt::fmt)

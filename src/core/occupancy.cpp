@@ -4,6 +4,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 
@@ -264,47 +265,88 @@ void count_run(const FrameView& view, const std::byte* first, std::size_t n, con
   count_scalar<kGrown>(view, first + head * view.layout().point_step, n - head, map, grid, out);
 }
 
-// One pass over the points of `view` with `map` into the cells of `grid`: one run when its rows
-// follow one another, else one run per row.
+// The part of `window` inside the view's image; an unorganised view has no image to window, so
+// all of it.
+PixelWindow visited(const FrameView& view, const PixelWindow& window) {
+  if (!view.organised()) return PixelWindow::whole(view.width(), view.height());
+  return {window.u0, window.v0, std::min(window.u1, view.width()), std::min(window.v1, view.height())};
+}
+
+// One pass over the window's points of `view` with `map` into the cells of `grid`: one run when
+// the window spans whole rows that follow one another, else one run per row.
 template <bool kGrown>
-AreaOccupancy count_cells(const FrameView& view, const CellMapping& map, const GridShape& grid, bool scalar_only) {
+AreaOccupancy count_cells(const FrameView& view, const CellMapping& map, const GridShape& grid, bool scalar_only,
+                          const PixelWindow& window) {
   AreaOccupancy out;
   out.counts.assign(grid.cells(), 0);
-  if (view.empty()) return out;
-  if (view.contiguous()) {
-    count_run<kGrown>(view, view.row(0), view.size(), map, grid, scalar_only, out);
+  const PixelWindow w = visited(view, window);
+  if (view.empty() || w.empty()) return out;
+  if (w.u0 == 0 && w.u1 == view.width() && view.contiguous()) {
+    count_run<kGrown>(view, view.row(w.v0), w.pixels(), map, grid, scalar_only, out);
   } else {
-    for (std::uint32_t r = 0; r < view.height(); ++r)
-      count_run<kGrown>(view, view.row(r), view.width(), map, grid, scalar_only, out);
+    const std::size_t first = w.u0 * view.layout().point_step;
+    for (std::uint32_t r = w.v0; r < w.v1; ++r)
+      count_run<kGrown>(view, view.row(r) + first, w.u1 - w.u0, map, grid, scalar_only, out);
   }
+  return out;
+}
+
+PixelWindow whole(const FrameView& view) { return PixelWindow::whole(view.width(), view.height()); }
+
+AreaOccupancy count_area(const FrameView& points, const Eigen::Isometry3d& W_T_S, const AreaBox& area,
+                         const GridShape& grid, const PixelWindow& window, bool scalar_only) {
+  return count_cells<false>(points, CellMapping(W_T_S, area, grid), grid, scalar_only, window);
+}
+
+HalfCellOccupancy count_half_cells(const FrameView& points, const Eigen::Isometry3d& W_T_S, const AreaBox& area,
+                                   const GridShape& grid, const PixelWindow& window, bool scalar_only) {
+  HalfCellOccupancy out{grid, half_cell_grid(grid), {}};
+  out.counts = count_cells<true>(points, doubled(CellMapping(W_T_S, area, grid)), out.fine, scalar_only, window).counts;
   return out;
 }
 
 }  // namespace
 
-AreaOccupancy count_area_occupancy_scalar(const FrameView& points, const Eigen::Isometry3d& W_T_S,
-                                          const AreaBox& area, const GridShape& grid) {
-  return count_cells<false>(points, CellMapping(W_T_S, area, grid), grid, true);
-}
-
 AreaOccupancy count_area_occupancy(const FrameView& points, const Eigen::Isometry3d& W_T_S,
                                    const AreaBox& area, const GridShape& grid) {
-  return count_cells<false>(points, CellMapping(W_T_S, area, grid), grid, false);
+  return count_area(points, W_T_S, area, grid, whole(points), false);
+}
+
+AreaOccupancy count_area_occupancy(const FrameView& points, const Eigen::Isometry3d& W_T_S, const AreaBox& area,
+                                   const GridShape& grid, const PixelWindow& window) {
+  return count_area(points, W_T_S, area, grid, window, false);
+}
+
+AreaOccupancy count_area_occupancy_scalar(const FrameView& points, const Eigen::Isometry3d& W_T_S,
+                                          const AreaBox& area, const GridShape& grid) {
+  return count_area(points, W_T_S, area, grid, whole(points), true);
+}
+
+AreaOccupancy count_area_occupancy_scalar(const FrameView& points, const Eigen::Isometry3d& W_T_S,
+                                          const AreaBox& area, const GridShape& grid, const PixelWindow& window) {
+  return count_area(points, W_T_S, area, grid, window, true);
 }
 
 HalfCellOccupancy count_half_cell_occupancy(const FrameView& points, const Eigen::Isometry3d& W_T_S,
                                             const AreaBox& area, const GridShape& grid) {
-  HalfCellOccupancy out{grid, half_cell_grid(grid), {}};
-  out.counts = count_cells<true>(points, doubled(CellMapping(W_T_S, area, grid)), out.fine, false).counts;
-  return out;
+  return count_half_cells(points, W_T_S, area, grid, whole(points), false);
+}
+
+HalfCellOccupancy count_half_cell_occupancy(const FrameView& points, const Eigen::Isometry3d& W_T_S,
+                                            const AreaBox& area, const GridShape& grid, const PixelWindow& window) {
+  return count_half_cells(points, W_T_S, area, grid, window, false);
 }
 
 HalfCellOccupancy count_half_cell_occupancy_scalar(const FrameView& points,
                                                    const Eigen::Isometry3d& W_T_S, const AreaBox& area,
                                                    const GridShape& grid) {
-  HalfCellOccupancy out{grid, half_cell_grid(grid), {}};
-  out.counts = count_cells<true>(points, doubled(CellMapping(W_T_S, area, grid)), out.fine, true).counts;
-  return out;
+  return count_half_cells(points, W_T_S, area, grid, whole(points), true);
+}
+
+HalfCellOccupancy count_half_cell_occupancy_scalar(const FrameView& points, const Eigen::Isometry3d& W_T_S,
+                                                   const AreaBox& area, const GridShape& grid,
+                                                   const PixelWindow& window) {
+  return count_half_cells(points, W_T_S, area, grid, window, true);
 }
 
 AreaOccupancy shifted_occupancy(const HalfCellOccupancy& half, const Eigen::Vector3i& shift) {

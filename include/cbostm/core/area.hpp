@@ -27,4 +27,8 @@ struct GridShape {
   friend bool operator==(const GridShape&, const GridShape&) = default;
 };
 
+// The area grown by half a cell of `grid` on every side (same centre and axes): the box the
+// half-cell counts of the shift search read (count_half_cell_occupancy, cbostm/core/occupancy.hpp).
+[[nodiscard]] AreaBox grown_by_half_a_cell(const AreaBox& area, const GridShape& grid);
+
 }  // namespace cbostm

@@ -2,6 +2,7 @@
 // Register, crop and voxelise in one pass over a frame: the per-frame hot path.
 #include <cbostm/core/area.hpp>
 #include <cbostm/core/frame_view.hpp>
+#include <cbostm/core/pixel_window.hpp>
 #include <cbostm/core/signature.hpp>
 
 #include <cstdint>
@@ -22,12 +23,23 @@ struct AreaOccupancy {
                                                  const Eigen::Isometry3d& W_T_S, const AreaBox& area,
                                                  const GridShape& grid);
 
+// The same count over only the pixels of `window` (columns u0..u1, rows v0..v1 of an organised
+// view, clamped to it; an unorganised view is read whole, its window ignored). With the window
+// project_area gives for this area, W_T_S and the frame's own camera, the counts equal the full
+// pass exactly: the points outside it cannot fall in the area (docs/method.md#pixel-windows).
+[[nodiscard]] AreaOccupancy count_area_occupancy(const FrameView& points, const Eigen::Isometry3d& W_T_S,
+                                                 const AreaBox& area, const GridShape& grid,
+                                                 const PixelWindow& window);
+
 // The same count done by the portable one-point-at-a-time loop. count_area_occupancy gives exactly
 // these counts (same cells, same points_in_area) whichever loop it runs; kept public as the
 // reference that tests and benchmarks compare it with.
 [[nodiscard]] AreaOccupancy count_area_occupancy_scalar(const FrameView& points,
                                                         const Eigen::Isometry3d& W_T_S, const AreaBox& area,
                                                         const GridShape& grid);
+[[nodiscard]] AreaOccupancy count_area_occupancy_scalar(const FrameView& points,
+                                                        const Eigen::Isometry3d& W_T_S, const AreaBox& area,
+                                                        const GridShape& grid, const PixelWindow& window);
 
 // The loop count_area_occupancy runs on this CPU, chosen once at run time: "avx2" (8 points per
 // step, on CPUs with AVX2) or "scalar".
@@ -48,10 +60,19 @@ struct HalfCellOccupancy {
 [[nodiscard]] HalfCellOccupancy count_half_cell_occupancy(const FrameView& points,
                                                           const Eigen::Isometry3d& W_T_S, const AreaBox& area,
                                                           const GridShape& grid);
+// The same over only the pixels of `window`, as count_area_occupancy with a window. The half cells
+// reach half a cell past the area, so the window that gives exactly the full pass is
+// project_half_cell_area's (cbostm/core/projection.hpp), not the area's own.
+[[nodiscard]] HalfCellOccupancy count_half_cell_occupancy(const FrameView& points,
+                                                          const Eigen::Isometry3d& W_T_S, const AreaBox& area,
+                                                          const GridShape& grid, const PixelWindow& window);
 // The same by the portable loop, the reference for tests.
 [[nodiscard]] HalfCellOccupancy count_half_cell_occupancy_scalar(const FrameView& points,
                                                                  const Eigen::Isometry3d& W_T_S, const AreaBox& area,
                                                                  const GridShape& grid);
+[[nodiscard]] HalfCellOccupancy count_half_cell_occupancy_scalar(const FrameView& points,
+                                                                 const Eigen::Isometry3d& W_T_S, const AreaBox& area,
+                                                                 const GridShape& grid, const PixelWindow& window);
 
 // The counts of the area's grid moved by `shift` half cells along the area's x, y, z (each -1, 0
 // or 1; anything else throws cbostm::Error): each cell sums a block of 2x2x2 half cells.
