@@ -49,7 +49,7 @@ AreaBox area_at(const Eigen::Vector3d& center, const Eigen::Vector3d& size, cons
 }
 
 // Where random areas are put, in the sensor frame.
-enum class Place { around_a_point, in_front, straddling_the_camera_plane, beside_the_view, behind };
+enum class Place { around_a_point, in_front, straddling_the_camera_plane, beside_the_view, behind, beside_and_past_the_plane };
 
 AreaBox random_area(const cbostm::Frame& f, Place place, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -78,6 +78,9 @@ AreaBox random_area(const cbostm::Frame& f, Place place, std::mt19937_64& rng) {
       break;
     case Place::behind:
       c_S = Eigen::Vector3d(in(-2, 2), in(-2, 2), in(-6, -1.8));
+      break;
+    case Place::beside_and_past_the_plane:  // an object beside the robot, cut by the camera plane
+      c_S = Eigen::Vector3d(in(3, 9) * (unit(rng) < 0.5 ? -1 : 1), in(-1, 1), in(-0.5, 0.5));
       break;
   }
   return area_at(f.W_T_S * c_S, size, {in(-180, 180), in(-90, 90), in(-180, 180)});
@@ -121,11 +124,11 @@ struct Tally {
 void run_random_areas(const PinholeIntrinsics& K, const char* intrinsics, Tally& t) {
   std::mt19937_64 rng(15);
   const Place places[] = {Place::around_a_point, Place::in_front, Place::straddling_the_camera_plane,
-                          Place::beside_the_view, Place::behind};
+                          Place::beside_the_view, Place::behind, Place::beside_and_past_the_plane};
   for (std::size_t fi = 0; fi < frames().size(); ++fi) {
     const cbostm::Frame& f = frames()[fi];
     for (int k = 0; k < 60; ++k) {
-      const Place place = places[k % 5];
+      const Place place = places[k % 6];
       const AreaBox area = random_area(f, place, rng);
       const GridShape grid = random_grid(rng);
       const PixelWindow w = cbostm::project_area(area, f.W_T_S, K);
@@ -138,9 +141,6 @@ void run_random_areas(const PinholeIntrinsics& K, const char* intrinsics, Tally&
       if (w.empty()) ++t.empty;
       else if (w.pixels() == f.size()) ++t.whole;
       else ++t.windowed;
-      if (place == Place::straddling_the_camera_plane) {
-        EXPECT_EQ(w.pixels(), f.size()) << what;
-      }
       if (place == Place::behind || place == Place::beside_the_view) {
         EXPECT_TRUE(w.empty()) << what;
       }
@@ -153,11 +153,13 @@ TEST(Projection, WindowsCountExactlyTheWholeFrameWithTheTrueCamera) {
   run_random_areas(camera_of({}), "true camera", t);
   // The cases must reach every branch: windows that cut the frame, whole frames, empty windows,
   // and areas that hold points.
-  EXPECT_GT(t.windowed, t.cases / 3);
-  EXPECT_GT(t.whole, t.cases / 10);
+  EXPECT_GT(t.windowed, t.cases / 4);
+  EXPECT_GT(t.whole, t.cases / 20);
   EXPECT_GT(t.empty, t.cases / 5);
   EXPECT_GT(t.seen, t.cases / 5);
   RecordProperty("windowed", static_cast<int>(t.windowed));
+  RecordProperty("whole", static_cast<int>(t.whole));
+  RecordProperty("empty", static_cast<int>(t.empty));
 }
 
 TEST(Projection, WindowsCountExactlyTheWholeFrameWithTheEstimatedCamera) {
@@ -165,7 +167,7 @@ TEST(Projection, WindowsCountExactlyTheWholeFrameWithTheEstimatedCamera) {
   ASSERT_TRUE(K.has_value());
   Tally t;
   run_random_areas(*K, "estimated camera", t);
-  EXPECT_GT(t.windowed, t.cases / 3);
+  EXPECT_GT(t.windowed, t.cases / 4);
 }
 
 // The same through a view of a ROS driver's XYZRGB PointCloud2 with padded rows: the windowed rows
@@ -225,20 +227,27 @@ TEST(Projection, BoxesAtTheCameraPlaneBehindItOrBesideTheImage) {
   const PinholeIntrinsics K{640, 480, 500.0, 500.0, 319.5, 239.5};
   const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
   const PixelWindow whole = PixelWindow::whole(640, 480);
-  EXPECT_EQ(cbostm::project_area(area_at({0, 0, 0.2}, {0.5, 0.5, 0.5}, {0, 0, 0}), I, K), whole);  // straddles
-  EXPECT_EQ(cbostm::project_area(area_at({5, 0, 0.0}, {0.5, 0.5, 0.5}, {0, 0, 0}), I, K), whole);  // beside, at the plane
-  EXPECT_TRUE(cbostm::project_area(area_at({0, 0, -1}, {0.5, 0.5, 0.5}, {0, 0, 0}), I, K).empty());  // behind
-  EXPECT_TRUE(cbostm::project_area(area_at({3, 0, 1}, {0.5, 0.5, 0.5}, {0, 0, 0}), I, K).empty());   // right of the view
-  EXPECT_TRUE(cbostm::project_area(area_at({0, -3, 1}, {0.5, 0.5, 0.5}, {0, 0, 0}), I, K).empty());  // above it
+  const Eigen::Vector3d cube(0.5, 0.5, 0.5), straight(0, 0, 0);
+  // Around the lens: the cut face spans every direction.
+  EXPECT_EQ(cbostm::project_area(area_at({0, 0, 0.2}, cube, straight), I, K), whole);
+  // Cut by the camera plane 5 m to the right: what is in front is far outside the view.
+  EXPECT_TRUE(cbostm::project_area(area_at({5, 0, 0.0}, cube, straight), I, K).empty());
+  // Cut by it just right of the lens, reaching into the view: the right of the image to its edge.
+  const PixelWindow right = cbostm::project_area(area_at({0.3, 0, 0.0}, cube, straight), I, K);
+  EXPECT_EQ(right, (PixelWindow{418, 0, 640, 480}));  // x / z >= 0.05 / 0.25: u >= 419.5, less a pixel
+  EXPECT_TRUE(cbostm::project_area(area_at({0, 0, -1}, cube, straight), I, K).empty());   // behind
+  EXPECT_TRUE(cbostm::project_area(area_at({0, 0, -0.2499}, cube, straight), I, K).empty());  // just behind the near plane
+  EXPECT_TRUE(cbostm::project_area(area_at({3, 0, 1}, cube, straight), I, K).empty());    // right of the view
+  EXPECT_TRUE(cbostm::project_area(area_at({0, -3, 1}, cube, straight), I, K).empty());   // above it
   // Partly in the view: clamped to the image.
-  const PixelWindow edge = cbostm::project_area(area_at({0.8, 0, 1}, {0.5, 0.5, 0.5}, {0, 0, 0}), I, K);
+  const PixelWindow edge = cbostm::project_area(area_at({0.8, 0, 1}, cube, straight), I, K);
   EXPECT_FALSE(edge.empty());
   EXPECT_EQ(edge.u1, 640U);
   // No image, or a pose that is not a number: nothing to project into, or all of it.
-  EXPECT_TRUE(cbostm::project_area(area_at({0, 0, 2}, {0.5, 0.5, 0.5}, {0, 0, 0}), I, PinholeIntrinsics{}).empty());
+  EXPECT_TRUE(cbostm::project_area(area_at({0, 0, 2}, cube, straight), I, PinholeIntrinsics{}).empty());
   Eigen::Isometry3d bad = I;
   bad.translation().x() = std::nan("");
-  EXPECT_EQ(cbostm::project_area(area_at({0, 0, 2}, {0.5, 0.5, 0.5}, {0, 0, 0}), bad, K), whole);
+  EXPECT_EQ(cbostm::project_area(area_at({0, 0, 2}, cube, straight), bad, K), whole);
 }
 
 TEST(Projection, WindowsAreClampedToTheViewAndIgnoredWithoutAnImage) {

@@ -11,14 +11,15 @@
 
 namespace cbostm {
 
-// The image rectangle that holds the projection of the area's 8 corners, grown by one pixel on
-// every side and clamped to K's width x height. A box seen whole from in front projects inside the
-// hull of its corners, so the window holds every pixel whose point falls in the area (by the test
-// count_area_occupancy uses) when the frame is K's image. Conservative where that fails:
-// - the whole image when any corner lies at z <= 1 mm in the sensor frame (a box that reaches the
-//   camera plane projects without bound) or the pose is not finite;
-// - empty when the box lies entirely behind the camera (every corner at z < -1 mm), or entirely
-//   outside the image.
+// The image rectangle that holds the projection of the area's box, grown by one pixel on every
+// side and clamped to K's width x height: the rectangle of its 8 corners for a box wholly in front
+// of the camera. A box projects inside the hull of its corners, so the window holds every pixel
+// whose point falls in the area (by the test count_area_occupancy uses) when the frame is K's
+// image. A box that reaches past the camera plane is cut 1 mm in front of it first (no depth camera
+// returns a point nearer) and the cut box projected: its cut face lands far out, so the window
+// runs to the image's edge on that side, or is empty when the cut box lies wholly beside the view.
+// Empty when the box lies entirely behind the camera or outside the image; the whole image when
+// the pose is not finite.
 [[nodiscard]] PixelWindow project_area(const AreaBox& area, const Eigen::Isometry3d& W_T_S, const PinholeIntrinsics& K);
 
 // The window of the area grown by half a cell of `grid` on every side, which the half-cell counts
