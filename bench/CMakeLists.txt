@@ -9,3 +9,14 @@ foreach(src ${CBOSTM_BENCH_SOURCES})
   cbostm_target_options(${name})
   cbostm_link_pcl(${name})
 endforeach()
+
+# OctoMap (Debian liboctomap-dev), optional: the free-space peer of pipeline_bench
+# (BM_octomap_insert_frame). Without it the bench builds without that row.
+find_package(octomap QUIET)
+if(octomap_FOUND)
+  target_include_directories(pipeline_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(pipeline_bench PRIVATE ${OCTOMAP_LIBRARIES})
+  target_compile_definitions(pipeline_bench PRIVATE CBOSTM_HAVE_OCTOMAP=1)
+else()
+  message(STATUS "OctoMap not found: pipeline_bench without BM_octomap_insert_frame (tools/install-deps.sh)")
+endif()

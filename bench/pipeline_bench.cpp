@@ -5,6 +5,17 @@
 //   cbostm_signature   register + crop + voxelise + signature in one pass (count_area_occupancy,
 //                      the loop chosen for this CPU; its label names it)
 //   cbostm_signature_scalar  the same with the portable one-point-at-a-time loop
+//   cbostm_signature_window  the same over only the pixels the door's area projects to: estimate the
+//                      camera from the frame, project the area, count the window (exactly the
+//                      same counts)
+//   cbostm_signature_window_half_cells  the shift search's half-cell count of the door that way
+//                      (the grown area's window) and its nine signatures
+//   cbostm_signature_window_6  all six objects of the site from one frame that way: one estimate,
+//                      six windows
+//   estimate_intrinsics  the camera estimate alone
+//   octomap_insert_frame  OctoMap's OcTree::insertPointCloud of the same frame in the world frame
+//                      (ray casting from the sensor origin, max range 8 m): the known way to get
+//                      free space, at the door cell's finest edge (0.186 m) and at 0.05 m
 //   cbostm_classify    the whole classify of one object (SiteClassifier::classify, only = door)
 //   cbostm_classify_6  classify of all six objects of the site from one frame
 //   cbostm_inspect     the one-frame API on the owning Frame (Inspector::inspect, only = door)
@@ -21,6 +32,7 @@
 #include <cbostm/inspector.hpp>
 #include <cbostm/match/classifier.hpp>
 #include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/projection.hpp>
 #include <cbostm/match/recorder.hpp>
 #include <cbostm/match/site.hpp>
 #include <cbostm/synth/world.hpp>
@@ -32,12 +44,16 @@
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#ifdef CBOSTM_HAVE_OCTOMAP
+#include <octomap/OcTree.h>
+#endif
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unistd.h>
 
@@ -332,6 +348,136 @@ void BM_cbostm_signature_scalar(benchmark::State& state) {
   frame_counters(state, f);
 }
 
+// The camera the windows are projected with: estimated from the frame itself, as a robot without
+// intrinsics in its site entry would.
+std::optional<cbostm::PinholeIntrinsics> frame_camera(benchmark::State& state, const Fixture& f) {
+  const auto K = cbostm::estimate_intrinsics(f.frame);
+  if (!K) state.SkipWithError("estimate_intrinsics refused the simulated frame");
+  return K;
+}
+
+// The window of `o` in the frame by the camera estimated from it; the whole image without one.
+cbostm::PixelWindow window_of(const Fixture& f, const cbostm::ObjectSpec& o,
+                              const std::optional<cbostm::PinholeIntrinsics>& K) {
+  return K ? cbostm::project_area(o.area, f.frame.W_T_S, *K) : cbostm::PixelWindow::whole(f.frame.width, f.frame.height);
+}
+
+// The windowed count must be the full pass, cell by cell.
+bool check_window_counts(benchmark::State& state, const Fixture& f, const cbostm::ObjectSpec& o,
+                         const cbostm::PixelWindow& w) {
+  const auto windowed = cbostm::count_area_occupancy(f.frame, f.frame.W_T_S, o.area, o.grid, w);
+  const auto full = cbostm::count_area_occupancy_scalar(f.frame, f.frame.W_T_S, o.area, o.grid);
+  if (windowed.counts != full.counts || windowed.points_in_area != full.points_in_area) {
+    state.SkipWithError(("windowed counts of " + o.id + " differ from the full pass").c_str());
+    return false;
+  }
+  return true;
+}
+
+void BM_cbostm_signature_window(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const auto& o = f.object();
+  const auto K0 = frame_camera(state, f);
+  if (!K0 || !check_window_counts(state, f, o, window_of(f, o, K0))) return;
+  for (auto _ : state) {
+    const cbostm::PixelWindow w = window_of(f, o, cbostm::estimate_intrinsics(f.frame));
+    const auto occ = cbostm::count_area_occupancy(f.frame, f.frame.W_T_S, o.area, o.grid, w);
+    auto s = cbostm::signature_from_counts(occ.counts, o.min_points);
+    benchmark::DoNotOptimize(s);
+  }
+  state.SetLabel(cbostm::occupancy_kernel());
+  state.counters["window_share"] =
+      static_cast<double>(window_of(f, o, K0).pixels()) / static_cast<double>(f.frame.size());
+  frame_counters(state, f);
+}
+
+void BM_cbostm_signature_window_half_cells(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const auto& o = f.object();
+  const auto K0 = frame_camera(state, f);
+  if (!K0) return;
+  const auto full = cbostm::count_half_cell_occupancy_scalar(f.frame, f.frame.W_T_S, o.area, o.grid);
+  const cbostm::PixelWindow w0 = cbostm::project_half_cell_area(o.area, o.grid, f.frame.W_T_S, *K0);
+  if (cbostm::count_half_cell_occupancy(f.frame, f.frame.W_T_S, o.area, o.grid, w0).counts != full.counts)
+    return state.SkipWithError("windowed half-cell counts differ from the full pass");
+  for (auto _ : state) {
+    const auto K = cbostm::estimate_intrinsics(f.frame);
+    const cbostm::PixelWindow w = K ? cbostm::project_half_cell_area(o.area, o.grid, f.frame.W_T_S, *K)
+                                    : cbostm::PixelWindow::whole(f.frame.width, f.frame.height);
+    const auto half = cbostm::count_half_cell_occupancy(f.frame, f.frame.W_T_S, o.area, o.grid, w);
+    auto s = cbostm::shifted_signatures(half, o.min_points);
+    benchmark::DoNotOptimize(s);
+  }
+  state.SetLabel(cbostm::occupancy_kernel());
+  state.counters["window_share"] = static_cast<double>(w0.pixels()) / static_cast<double>(f.frame.size());
+  frame_counters(state, f);
+}
+
+void BM_cbostm_signature_window_6(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const auto K0 = frame_camera(state, f);
+  if (!K0) return;
+  std::size_t pixels = 0, in_view = 0;
+  for (const auto& o : f.site.objects) {
+    const cbostm::PixelWindow w = window_of(f, o, K0);
+    if (!check_window_counts(state, f, o, w)) return;
+    pixels += w.pixels();
+    in_view += !w.empty();
+  }
+  for (auto _ : state) {
+    const auto K = cbostm::estimate_intrinsics(f.frame);
+    for (const auto& o : f.site.objects) {
+      const auto occ = cbostm::count_area_occupancy(f.frame, f.frame.W_T_S, o.area, o.grid, window_of(f, o, K));
+      auto s = cbostm::signature_from_counts(occ.counts, o.min_points);
+      benchmark::DoNotOptimize(s);
+    }
+  }
+  state.SetLabel(cbostm::occupancy_kernel());
+  state.counters["objects"] = static_cast<double>(f.site.objects.size());
+  state.counters["windows_not_empty"] = static_cast<double>(in_view);
+  state.counters["window_share"] = static_cast<double>(pixels) / static_cast<double>(f.frame.size());
+  frame_counters(state, f);
+}
+
+void BM_estimate_intrinsics(benchmark::State& state) {
+  const Fixture& f = fixture();
+  for (auto _ : state) {
+    auto K = cbostm::estimate_intrinsics(f.frame);
+    benchmark::DoNotOptimize(K);
+  }
+}
+
+#ifdef CBOSTM_HAVE_OCTOMAP
+// OctoMap's way to free space: every finite point of the frame, in the world frame, inserted by
+// ray casting from the sensor origin into a new tree (one frame, as a robot's first look).
+// resolution 0: the finest edge of the door's cell.
+void BM_octomap_insert_frame(benchmark::State& state, double resolution) {
+  const Fixture& f = fixture();
+  const auto& o = f.object();
+  if (resolution <= 0.0)
+    resolution = o.area.size.cwiseQuotient(Eigen::Vector3d(o.grid.nx, o.grid.ny, o.grid.nz)).minCoeff();
+  const Eigen::Isometry3f W_T_S = f.frame.W_T_S.cast<float>();
+  const Eigen::Vector3f origin = W_T_S.translation();
+  std::size_t leaves = 0;
+  for (auto _ : state) {
+    octomap::Pointcloud scan;
+    scan.reserve(f.frame.size());
+    for (const auto& p : f.frame.points)
+      if (p.allFinite()) {
+        const Eigen::Vector3f w = W_T_S * p;
+        scan.push_back(w.x(), w.y(), w.z());
+      }
+    octomap::OcTree tree(resolution);
+    tree.insertPointCloud(scan, octomap::point3d(origin.x(), origin.y(), origin.z()), 8.0);
+    leaves = tree.getNumLeafNodes();
+    benchmark::DoNotOptimize(leaves);
+  }
+  state.counters["resolution_m"] = resolution;
+  state.counters["leaves"] = static_cast<double>(leaves);
+  frame_counters(state, f);
+}
+#endif
+
 void BM_cbostm_classify(benchmark::State& state) {
   Fixture& f = fixture();
   std::string label;
@@ -432,6 +578,10 @@ void BM_pcl_classify(benchmark::State& state) {
 BENCHMARK(BM_read_once)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_signature)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_signature_scalar)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_signature_window)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_signature_window_half_cells)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_signature_window_6)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_estimate_intrinsics)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_lazy_rows_signature)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_classify)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_classify_6)->Unit(benchmark::kMicrosecond);
@@ -443,6 +593,10 @@ BENCHMARK(BM_read_once_pcl)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_pcl_transform_crop_voxel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_pcl_cropbox_transform_voxel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_pcl_classify)->Unit(benchmark::kMicrosecond);
+#ifdef CBOSTM_HAVE_OCTOMAP
+BENCHMARK_CAPTURE(BM_octomap_insert_frame, door_cell, 0.0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_octomap_insert_frame, 5cm, 0.05)->Unit(benchmark::kMillisecond);
+#endif
 
 }  // namespace
 
