@@ -210,9 +210,19 @@ __attribute__((target("avx2"))) std::size_t count_avx2(const PointSource& src, s
     const __m256i iy = _mm256_cvttps_epi32(u[1]);
     const __m256i iz = _mm256_cvttps_epi32(u[2]);
     const __m256i idx = _mm256_add_epi32(ix, _mm256_add_epi32(_mm256_mullo_epi32(nx, iy), _mm256_mullo_epi32(nxy, iz)));
+    // Neighbouring pixels mostly land in one cell (a 19 cm cell is some 35 px wide at 3 m): one add
+    // per distinct cell of the step, instead of one increment per point, each waiting on the last
+    // when they hit the same counter. Lanes outside the area (garbage cells) are masked off.
     _mm256_store_si256(reinterpret_cast<__m256i*>(cell), idx);
     in += static_cast<std::size_t>(__builtin_popcount(mask));
-    for (; mask != 0; mask &= mask - 1) ++counts[cell[__builtin_ctz(mask)]];
+    while (mask != 0) {
+      const std::int32_t c = cell[__builtin_ctz(mask)];
+      const auto same =
+          static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(idx, _mm256_set1_epi32(c))))) &
+          mask;
+      counts[c] += static_cast<std::uint32_t>(__builtin_popcount(same));
+      mask &= ~same;
+    }
   }
   return in;
 }
