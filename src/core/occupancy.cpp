@@ -275,10 +275,12 @@ void count_run(const FrameView& view, const std::byte* first, std::size_t n, con
   count_scalar<kGrown>(view, first + head * view.layout().point_step, n - head, map, grid, out);
 }
 
+PixelWindow whole(const FrameView& view) { return PixelWindow::whole(view.width(), view.height()); }
+
 // The part of `window` inside the view's image; an unorganised view has no image to window, so
 // all of it.
 PixelWindow visited(const FrameView& view, const PixelWindow& window) {
-  if (!view.organised()) return PixelWindow::whole(view.width(), view.height());
+  if (!view.organised()) return whole(view);
   return {window.u0, window.v0, std::min(window.u1, view.width()), std::min(window.v1, view.height())};
 }
 
@@ -300,8 +302,6 @@ AreaOccupancy count_cells(const FrameView& view, const CellMapping& map, const G
   }
   return out;
 }
-
-PixelWindow whole(const FrameView& view) { return PixelWindow::whole(view.width(), view.height()); }
 
 AreaOccupancy count_area(const FrameView& points, const Eigen::Isometry3d& W_T_S, const AreaBox& area,
                          const GridShape& grid, const PixelWindow& window, bool scalar_only) {

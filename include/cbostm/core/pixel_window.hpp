@@ -17,7 +17,6 @@ struct PixelWindow {
   [[nodiscard]] std::size_t pixels() const {
     return empty() ? 0 : static_cast<std::size_t>(u1 - u0) * static_cast<std::size_t>(v1 - v0);
   }
-  [[nodiscard]] bool contains(std::uint32_t u, std::uint32_t v) const { return u >= u0 && u < u1 && v >= v0 && v < v1; }
   friend bool operator==(const PixelWindow&, const PixelWindow&) = default;
 };
 
