@@ -291,8 +291,13 @@ AreaOccupancy count_cells(const FrameView& view, const CellMapping& map, const G
                           const PixelWindow& window) {
   AreaOccupancy out;
   out.counts.assign(grid.cells(), 0);
-  const PixelWindow w = visited(view, window);
+  PixelWindow w = visited(view, window);
   if (view.empty() || w.empty()) return out;
+  // Reading more pixels never changes the counts (the full pass reads them too): rows a multiple of
+  // eight long, where the image allows, stay in the eight-point loop without a one-point tail.
+  const std::uint32_t columns = std::min(view.width(), (w.u1 - w.u0 + 7) / 8 * 8);
+  w.u1 = std::min(view.width(), w.u0 + columns);
+  w.u0 = w.u1 - columns;
   if (w.u0 == 0 && w.u1 == view.width() && view.contiguous()) {
     count_run<kGrown>(view, view.row(w.v0), w.pixels(), map, grid, scalar_only, out);
   } else {
