@@ -10,7 +10,7 @@
 namespace cbostm {
 
 // Least squares of u against x / z and of v against y / z over a sparse grid of pixels (40 x 30,
-// 160 x 120 when fewer than 50 of those hold a point), a few microseconds per frame. nullopt when
+// 160 x 120 when fewer than 50 of those hold a point), about 10 us per frame. nullopt when
 // the frame is not such an image, so that its pixels say nothing about where a point lies:
 // unorganised (height 1), fewer than 50 valid samples (or all in one row or column), fx or fy not
 // positive, or any sample more than 0.5 px off the fitted camera (a cloud registered into another
