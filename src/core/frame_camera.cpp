@@ -1,6 +1,6 @@
 #include <cbostm/core/frame_camera.hpp>
 
-#include <cbostm/core/projection.hpp>
+#include <cbostm/core/intrinsics_estimate.hpp>
 
 namespace cbostm {
 

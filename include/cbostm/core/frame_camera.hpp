@@ -9,7 +9,7 @@
 namespace cbostm {
 
 // `frame.intrinsics` when it fits the frame (same width and height, positive focal lengths);
-// otherwise, for an organised frame, estimate_intrinsics(frame) (projection.hpp); nullopt for an
+// otherwise, for an organised frame, estimate_intrinsics(frame) (intrinsics_estimate.hpp); nullopt for an
 // unorganised frame, or one whose points do not follow a pinhole camera.
 [[nodiscard]] std::optional<PinholeIntrinsics> frame_camera(const FrameView& frame);
 
