@@ -69,6 +69,15 @@ std::string describe(const SensorModel& s, const World& world) {
   return y;
 }
 
+std::string describe_options(AreaStyle areas, const OccluderOptions& occluders) {
+  if (areas == AreaStyle::standard && occluders.placement == OccluderPlacement::in_area) return "";
+  std::string y = fmt::format("areas: {}\noccluders: {}\n", to_string(areas), to_string(occluders.placement));
+  if (occluders.placement == OccluderPlacement::line_of_sight)
+    y += fmt::format("occluder_distance: [{}, {}]  # m from the wall face; hidden share at least {}\n",
+                     occluders.min_distance, occluders.max_distance, occluders.min_hidden_share);
+  return y;
+}
+
 void write_references(const std::filesystem::path& out, const World& world) {
   for (const ObjectSetup& object : world.objects) {
     const std::optional<ReferenceModel> model = reference_model(object);
@@ -93,7 +102,8 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
   if (o.train < 0 || o.train > 100000) throw Error(fmt::format("synth: train: {} frames per label is not in 0..100000", o.train));
   if (o.test < 0 || o.test > 100000) throw Error(fmt::format("synth: test: {} frames per label is not in 0..100000", o.test));
   o.sensor.validate();
-  const World world = standard_world(o.scenes, o.robots, o.seed, o.noise);
+  o.occluders.validate();
+  const World world = standard_world(o.scenes, o.robots, o.seed, o.noise, {.areas = o.areas});
   detail::prepare_output(o.out, o.force);
   write_file_atomically(o.out / "site.yaml", site_yaml(world));
   detail::write_references(o.out, world);
@@ -123,6 +133,7 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
           req.sensor = o.sensor;
           req.person_probability = o.person_probability;
           req.clutter_probability = o.clutter_probability;
+          req.occluders = o.occluders;
           detail::write_frame(dir, fmt::format("{}_{:06d}", req.robot, counter), render_object_frame(world, req));
           ++(split == Split::train ? summary.train_frames : summary.test_frames);
         }
@@ -144,6 +155,7 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
           req.sensor = o.sensor;
           req.person_probability = 0.0;
           req.clutter_probability = 0.0;
+          req.occluders = o.occluders;
           std::string name = fmt::format("{}_{}", object.id, label);
           if (obstructed) {
             std::mt19937_64 rng(req.seed);
@@ -171,7 +183,8 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
       "seed: {}\ntrain_per_label: {}\ntest_per_label: {}\nscenes: [{}]\nrobots: {}\n"
       "person_probability: {}\nclutter_probability: {}\n",
       o.seed, o.train, o.test, fmt::join(o.scenes, ", "), o.robots, o.person_probability, o.clutter_probability);
-  write_file_atomically(o.out / "synth.yaml", info + detail::describe(o.sensor, world));
+  write_file_atomically(o.out / "synth.yaml",
+                        info + detail::describe_options(o.areas, o.occluders) + detail::describe(o.sensor, world));
   return summary;
 }
 

@@ -18,6 +18,9 @@ void write_frame(const std::filesystem::path& dir, const std::string& name, cons
 [[nodiscard]] std::uint64_t text_hash(std::string_view s);
 // The sensor values and the robots' true mounts as YAML lines (for DIR/synth.yaml).
 [[nodiscard]] std::string describe(const SensorModel& sensor, const World& world);
+// The area and occluder options as YAML lines, empty for the defaults (standard areas, in-area
+// occluders) so that a dataset made as before keeps its bytes.
+[[nodiscard]] std::string describe_options(AreaStyle areas, const OccluderOptions& occluders);
 // DIR/references/<object>.pcd for each object with a truth pose: the model sampled every 5 mm over
 // all faces, points in O, VIEWPOINT = W_T_O of the reference pose (reference_models.hpp).
 void write_references(const std::filesystem::path& out, const World& world);

@@ -47,7 +47,8 @@ PatrolSummary write_patrol(const PatrolOptions& o) {
   if (!(o.visit_seconds >= 1.0)) throw Error(fmt::format("synth: visit_seconds: {} is below 1", o.visit_seconds));
   if (o.train < 0 || o.train > 100000) throw Error(fmt::format("synth: train: {} frames per label is not in 0..100000", o.train));
   o.sensor.validate();
-  const World world = standard_world(o.scenes, o.robots, o.seed, o.noise);
+  o.occluders.validate();
+  const World world = standard_world(o.scenes, o.robots, o.seed, o.noise, {.areas = o.areas});
   detail::prepare_output(o.out, o.force);
   write_file_atomically(o.out / "site.yaml", site_yaml(world));
   // Models of the objects that have one (the doors' leaves): `cboscan record --reference-model`.
@@ -143,6 +144,7 @@ PatrolSummary write_patrol(const PatrolOptions& o) {
     req.sensor = o.sensor;
     req.person_probability = o.person_probability;
     req.clutter_probability = o.clutter_probability;
+    req.occluders = o.occluders;
     detail::write_frame(o.out / "stream" / req.robot, fmt::format("{:.3f}", v.time), render_object_frame(world, req));
     ++summary.stream_frames;
   }
@@ -160,7 +162,7 @@ PatrolSummary write_patrol(const PatrolOptions& o) {
                         fmt::format("# How this patrol stream was made (cboscan synth --patrol).\nseed: {}\nhours: {}\n"
                                     "visit_seconds: {}\nchange_per_hour: {}\ntemplates_per_label: {}\nrobots: {}\n",
                                     o.seed, o.hours, o.visit_seconds, o.change_per_hour, o.train, o.robots) +
-                            detail::describe(o.sensor, world));
+                            detail::describe_options(o.areas, o.occluders) + detail::describe(o.sensor, world));
   return summary;
 }
 

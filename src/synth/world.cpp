@@ -125,6 +125,20 @@ const char* to_string(Model m) {
   return "?";
 }
 
+const char* to_string(AreaStyle a) {
+  switch (a) {
+    case AreaStyle::standard: return "standard";
+    case AreaStyle::tight: return "tight";
+  }
+  return "?";
+}
+
+AreaStyle area_style_from_string(const std::string& name) {
+  for (AreaStyle a : {AreaStyle::standard, AreaStyle::tight})
+    if (name == to_string(a)) return a;
+  throw Error(fmt::format("areas '{}': expected standard or tight", name));
+}
+
 Model model_from_string(const std::string& name) {
   for (Model m : {Model::door, Model::window, Model::extinguisher, Model::box, Model::chair})
     if (name == to_string(m)) return m;
@@ -149,7 +163,8 @@ const RobotSetup& World::robot(const std::string& name) const {
   throw Error(fmt::format("synthetic world: no robot '{}' (known: {})", name, known));
 }
 
-World standard_world(const std::vector<std::string>& models, int robots, std::uint64_t seed, const PoseNoise& noise) {
+World standard_world(const std::vector<std::string>& models, int robots, std::uint64_t seed, const PoseNoise& noise,
+                     const WorldOptions& options) {
   if (robots < 1 || robots > 99) throw Error(fmt::format("robots: {} is not in 1..99", robots));
   World world;
   world.noise = noise;
@@ -190,6 +205,14 @@ World standard_world(const std::vector<std::string>& models, int robots, std::ui
     // passed for `present` (docs/patrol.md).
     o.area = area_in(o.W_T_F, {0.0, -0.25, 0.95}, {0.6, 0.6, 1.1});
     o.grid = {7, 5, 14};
+    if (options.areas == AreaStyle::tight) {
+      // As a facility engineer draws it: 0.35 m deep, around body (x -0.08..0.08, y down to -0.18,
+      // z 0.80..1.34), bracket, valve and lever (to x 0.11, z 1.455) with a margin of 5 cm or more.
+      // Cells of 6.4 x 7 x 6.7 cm; the wall face lies mid-cell (the last half cell behind it), so
+      // the area reaches 0.315 m out.
+      o.area = area_in(o.W_T_F, {0.0, -0.14, 1.15}, {0.45, 0.35, 0.8});
+      o.grid = {7, 5, 12};
+    }
     o.labels = {"present", "missing", "obstructed"};
     o.stop = stop_facing(o.W_T_F, 0.0, -2.4, 0.0, 0.0);
     world.objects.push_back(o);
@@ -363,7 +386,18 @@ SynthFrame render_object_frame(const World& world, const FrameRequest& req) {
   SynthFrame out;
   out.truth.state = req.state ? *req.state : sample_state(object, req.label, req.split, rng, req.variant);
   Scene scene = world.building;
-  add_object(scene, object, out.truth.state, rng);
+  // A line-of-sight occluder is placed once the sensor's true pose is known (below); in-area ones
+  // by add_object, as the seed did.
+  const bool line_of_sight = req.occluders.placement == OccluderPlacement::line_of_sight &&
+                             object.model == Model::extinguisher && !out.truth.state.occluder.empty();
+  if (line_of_sight) {
+    req.occluders.validate();
+    ObjectState without = out.truth.state;
+    without.occluder.clear();
+    add_object(scene, object, without, rng);
+  } else {
+    add_object(scene, object, out.truth.state, rng);
+  }
   for (const ObjectSetup& other : world.objects) {
     if (other.id == object.id) continue;
     const std::string& label = other.labels[std::min(other.labels.size() - 1,
@@ -412,6 +446,17 @@ SynthFrame render_object_frame(const World& world, const FrameRequest& req) {
                                            at(n.localisation_xy * gauss(rng), n.localisation_xy * gauss(rng), 0.0) *
                                            rz_deg(n.localisation_yaw_deg * gauss(rng));
   const Eigen::Isometry3d W_T_S_true = W_T_R_true * robot.R_T_S_true;
+
+  if (line_of_sight) {
+    // Its own stream: the number of placements tried does not shift the sensor noise.
+    std::mt19937_64 occluder_rng(mix_seed(req.seed, 0x6f63636c756465ULL));
+    const Scene shape = occluder_shape(out.truth.state.occluder, occluder_rng);
+    const PlacedOccluder placed = place_on_line_of_sight(scene, world.building, shape, object.W_T_F, object.area,
+                                                         W_T_S_true, req.sensor, req.occluders, occluder_rng);
+    scene.append(placed.scene);
+    out.truth.state.occluder_distance = placed.distance;
+    out.truth.state.hidden_share = placed.hidden_share;
+  }
 
   out.frame = render(scene, W_T_S_true, req.sensor, rng);
   out.frame.W_T_S = W_T_R_believed * robot.R_T_S_nominal;

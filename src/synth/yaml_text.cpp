@@ -90,6 +90,9 @@ std::string truth_yaml(const FrameTruth& t) {
                      s.right.open ? "true" : "false", num(s.right.open ? s.right.angle_deg : 0.0, 3));
   if (s.W_T_O) y += fmt::format("pose: {}\n", pose(*s.W_T_O));
   if (!s.occluder.empty()) y += fmt::format("occluder: {}\n", s.occluder);
+  // Only for line-of-sight occluders, so that in-area datasets keep their bytes.
+  if (!std::isnan(s.occluder_distance)) y += fmt::format("occluder_distance: {}\n", num(s.occluder_distance, 3));
+  if (!std::isnan(s.hidden_share)) y += fmt::format("hidden_share: {}\n", num(s.hidden_share, 3));
   return y;
 }
 

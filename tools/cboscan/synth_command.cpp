@@ -33,6 +33,9 @@ struct SynthOptions {
   std::optional<int> width, height;
   double person_probability = 0.1;
   double clutter_probability = 0.3;
+  std::string areas = "standard";
+  std::string occluders = "in-area";
+  std::string occluder_distance;  // MIN,MAX [m]; line-of-sight only
 };
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -58,6 +61,22 @@ cbostm::synth::SensorModel sensor_from(const SynthOptions& o) {
   return s;
 }
 
+cbostm::synth::OccluderOptions occluders_from(const SynthOptions& o) {
+  cbostm::synth::OccluderOptions c;
+  c.placement = cbostm::synth::occluder_placement_from_string(o.occluders);
+  if (!o.occluder_distance.empty()) {
+    if (c.placement != cbostm::synth::OccluderPlacement::line_of_sight)
+      throw cbostm::Error("synth: --occluder-distance applies to --occluders line-of-sight");
+    std::istringstream in(o.occluder_distance);
+    char comma = 0;
+    if (!(in >> c.min_distance >> comma >> c.max_distance) || comma != ',' || !(in >> std::ws).eof())
+      throw cbostm::Error(fmt::format("synth: --occluder-distance '{}': expected MIN,MAX in metres, e.g. 0.2,0.6",
+                                      o.occluder_distance));
+  }
+  c.validate();
+  return c;
+}
+
 void run(const SynthOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -75,6 +94,8 @@ void run(const SynthOptions& o) {
     p.change_per_hour = o.changes_per_hour;
     p.person_probability = o.person_probability;
     p.clutter_probability = o.clutter_probability;
+    p.areas = cbostm::synth::area_style_from_string(o.areas);
+    p.occluders = occluders_from(o);
     const auto s = cbostm::synth::write_patrol(p);
     fmt::print("synth: {}: patrol of {} h, {} stream frames, {} template frames, {} state changes, seed {}, {:.1f} s\n",
                o.out, o.hours, s.stream_frames, s.template_frames, s.changes, o.seed, seconds());
@@ -92,6 +113,8 @@ void run(const SynthOptions& o) {
   d.sensor = sensor_from(o);
   d.person_probability = o.person_probability;
   d.clutter_probability = o.clutter_probability;
+  d.areas = cbostm::synth::area_style_from_string(o.areas);
+  d.occluders = occluders_from(o);
   const auto s = cbostm::synth::write_dataset(d);
   fmt::print("synth: {}: {} objects, {} robots, {} train + {} test frames{}, seed {}, {:.1f} s\n", o.out, s.objects,
              s.robots, s.train_frames, s.test_frames, s.previews ? fmt::format(", {} previews", s.previews) : "",
@@ -135,6 +158,18 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--clutter", o->clutter_probability, "Probability of a box left on the floor near the object")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--areas", o->areas,
+                  "Areas of interest: standard (the extinguisher's reaches 0.55 m out) or tight (0.35 m deep, "
+                  "drawn around the extinguisher)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"standard", "tight"}));
+  cmd->add_option("--occluders", o->occluders,
+                  "Where an obstructed extinguisher's occluder stands: in-area (against the wall, its front in the "
+                  "standard area) or line-of-sight (anywhere between the stop and the object, hiding 20-100 %)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"in-area", "line-of-sight"}));
+  cmd->add_option("--occluder-distance", o->occluder_distance,
+                  "Line-of-sight: MIN,MAX metres from the wall face to the occluder (default 0.2,0.6; up to 1.5)");
   cmd->callback([o] { run(*o); });
 }
 

@@ -34,6 +34,8 @@ struct DatasetOptions {
   double person_probability = 0.1;   // test frames with someone walking by
   double clutter_probability = 0.3;  // frames with a box left on the floor nearby
   double start_stamp = 1765540800.0;  // [s since epoch] of the first frame; 2 s between frames
+  AreaStyle areas = AreaStyle::standard;  // the areas site.yaml gets (world.hpp)
+  OccluderOptions occluders;              // where obstructed frames' occluders stand (occlusion.hpp)
 };
 
 struct DatasetSummary {
@@ -63,6 +65,8 @@ struct PatrolOptions {
   double person_probability = 0.1;
   double clutter_probability = 0.3;
   double start_stamp = 1765540800.0;
+  AreaStyle areas = AreaStyle::standard;
+  OccluderOptions occluders;
 };
 
 struct PatrolSummary {

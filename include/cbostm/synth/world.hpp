@@ -9,11 +9,13 @@
 #include <cbostm/core/area.hpp>
 #include <cbostm/core/frame.hpp>
 #include <cbostm/synth/objects.hpp>
+#include <cbostm/synth/occlusion.hpp>
 #include <cbostm/synth/scene.hpp>
 #include <cbostm/synth/sensor_model.hpp>
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <random>
@@ -56,6 +58,23 @@ struct ObjectSetup {
   Eigen::Isometry3d stop = Eigen::Isometry3d::Identity();  // planned base pose W_T_R to inspect it from
 };
 
+// How the areas of interest are drawn.
+enum class AreaStyle {
+  // The sample site: the extinguisher area reaches 0.55 m out from the wall and down to 0.4 m, so
+  // that an in-area occluder's front lies inside it.
+  standard,
+  // The extinguisher area drawn around the extinguisher as a facility engineer would: 0.45 x 0.35 x
+  // 0.8 m (grid 7x5x12) around body and bracket; what stands in front of it is mostly outside.
+  tight,
+};
+[[nodiscard]] const char* to_string(AreaStyle a);
+// "standard" or "tight"; throws cbostm::Error for another name.
+[[nodiscard]] AreaStyle area_style_from_string(const std::string& name);
+
+struct WorldOptions {
+  AreaStyle areas = AreaStyle::standard;  // doors and windows are the same in both
+};
+
 struct World {
   std::vector<RobotSetup> robots;
   std::vector<ObjectSetup> objects;
@@ -72,7 +91,8 @@ struct World {
 // true extrinsics differ from the nominal one by a bias drawn from `seed`.
 [[nodiscard]] World standard_world(const std::vector<std::string>& models = {"door", "window", "extinguisher", "box",
                                                                             "chair"},
-                                   int robots = 3, std::uint64_t seed = 1, const PoseNoise& noise = {});
+                                   int robots = 3, std::uint64_t seed = 1, const PoseNoise& noise = {},
+                                   const WorldOptions& options = {});
 
 // site.yaml text for the world (robots with their nominal extrinsics, objects with area, grid,
 // labels and the classifier options of their model).
@@ -86,6 +106,11 @@ struct ObjectState {
   double angle_deg = 0.0;  // door: exact opening angle
   Sash left, right;        // window
   std::string occluder;    // extinguisher obstructed: box | bin | chair | person
+  // Set when the occluder is placed on the line of sight (OccluderPlacement::line_of_sight), NaN
+  // otherwise: [m] from the wall face to the occluder's side nearest the wall, and the share of the
+  // area's visible surface it hides from the sensor's true pose (occlusion.hpp).
+  double occluder_distance = std::numeric_limits<double>::quiet_NaN();
+  double hidden_share = std::numeric_limits<double>::quiet_NaN();
   std::optional<Eigen::Isometry3d> W_T_O;  // door: the leaf frame; box: its centre; chair: below the seat
 };
 
@@ -128,6 +153,7 @@ struct FrameRequest {
   SensorModel sensor;
   double person_probability = 0.1;   // someone walks by (test split only)
   double clutter_probability = 0.3;  // a box left on the floor near the object
+  OccluderOptions occluders;         // where an obstructed extinguisher's occluder stands
 };
 
 // Renders what `robot` sees at the object's stop: the whole world with the other objects in random
