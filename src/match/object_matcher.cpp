@@ -7,6 +7,7 @@
 #include "match/scoring_choice.hpp"
 
 #include <cbostm/core/occupancy.hpp>
+#include <cbostm/core/projection.hpp>
 
 #include <algorithm>
 
@@ -114,20 +115,41 @@ Classification ObjectMatcher::classify(const HalfCellOccupancy& half, const Half
     v.blocker_gap = b.gap;
     v.obstructed = v.hidden_share > object_.obstructed_above;
   }
-  if (v.obstructed) c.label = object_.has_label("obstructed") ? std::string("obstructed") : object_.on_reject;
+  if (v.obstructed) {  // not accepted, as a score below the threshold is not
+    c.rejected = true;
+    c.label = object_.has_label("obstructed") ? std::string("obstructed") : object_.on_reject;
+  }
   c.visibility = std::move(v);
   return c;
 }
 
+AreaReading ObjectMatcher::read(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
+                                const PinholeIntrinsics* K) const {
+  AreaReading r;
+  const bool see = K && by_sight_;
+  if (object_.shift_search || see) {
+    r.half = K ? count_half_cell_occupancy(frame, W_T_S, object_.area, object_.grid,
+                                           project_half_cell_area(object_.area, object_.grid, W_T_S, *K))
+               : count_half_cell_occupancy(frame, W_T_S, object_.area, object_.grid);
+    r.occupancy = shifted_occupancy(*r.half, Eigen::Vector3i::Zero());
+  } else {
+    r.occupancy = K ? count_area_occupancy(frame, W_T_S, object_.area, object_.grid,
+                                           project_area(object_.area, W_T_S, *K))
+                    : count_area_occupancy(frame, W_T_S, object_.area, object_.grid);
+  }
+  if (see) r.sight = look_at_half_cells(frame, *K, W_T_S, object_.area, object_.grid);
+  return r;
+}
+
+Classification ObjectMatcher::classify(const AreaReading& r) const {
+  if (r.half && r.sight) return classify(*r.half, *r.sight);
+  if (r.half && object_.shift_search) return classify(*r.half);
+  return classify(signature_from_counts(r.occupancy.counts, object_.min_points), r.occupancy.points_in_area);
+}
+
 Classification ObjectMatcher::classify(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
                                        const PinholeIntrinsics* K) const {
-  if (K && object_.visibility) {
-    return classify(count_half_cell_occupancy(frame, W_T_S, object_.area, object_.grid),
-                    look_at_half_cells(frame, *K, W_T_S, object_.area, object_.grid));
-  }
-  if (object_.shift_search) return classify(count_half_cell_occupancy(frame, W_T_S, object_.area, object_.grid));
-  const AreaOccupancy occ = count_area_occupancy(frame, W_T_S, object_.area, object_.grid);
-  return classify(signature_from_counts(occ.counts, object_.min_points), occ.points_in_area);
+  return classify(read(frame, W_T_S, K));
 }
 
 }  // namespace cbostm

@@ -51,9 +51,8 @@ const ObjectMatcher* SiteClassifier::matcher(const std::string& object_id) const
 
 Classification SiteClassifier::classify_object(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
                                                const ObjectSpec& object) const {
-  const ObjectMatcher& m = matchers_.at(object.id);
-  const std::optional<PinholeIntrinsics> K = m.matches_by_sight() ? frame_camera(frame) : std::nullopt;
-  return m.classify(frame, W_T_S, K ? &*K : nullptr);
+  const std::optional<PinholeIntrinsics> K = frame_camera(frame);
+  return matchers_.at(object.id).classify(frame, W_T_S, K ? &*K : nullptr);
 }
 
 std::vector<Classification> SiteClassifier::classify(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
@@ -65,26 +64,21 @@ std::vector<Classification> SiteClassifier::classify(const FrameView& frame, con
   }
   std::optional<detail::ViewCone> cone;  // read off the frame only when an area comes up short of points
   const Eigen::Isometry3d S_T_W = W_T_S.inverse();
-  std::optional<std::optional<PinholeIntrinsics>> camera;  // worked out once, for the first object that can use it
+  // The frame's camera, once: each area then reads only the pixels it projects to.
+  const std::optional<PinholeIntrinsics> camera = frame_camera(frame);
+  const PinholeIntrinsics* K = camera ? &*camera : nullptr;
   for (const auto& o : site_.objects) {
     const ObjectMatcher& m = matchers_.at(o.id);
     if (m.templates().empty()) continue;  // nothing recorded for it yet: nothing to say
-    if (m.matches_by_sight() && !camera) camera = frame_camera(frame);
-    const bool by_sight = m.matches_by_sight() && *camera;
-    std::optional<HalfCellOccupancy> half;
-    if (o.shift_search || by_sight) half = count_half_cell_occupancy(frame, W_T_S, o.area, o.grid);
-    const AreaOccupancy occ = half ? shifted_occupancy(*half, Eigen::Vector3i::Zero())
-                                   : count_area_occupancy(frame, W_T_S, o.area, o.grid);
+    const AreaReading reading = m.read(frame, W_T_S, K);
     // In view: enough points in the area, or the area's centre inside the frame's view cone (an
     // obstruction close to the camera leaves the area empty, and that is worth reporting).
-    const bool enough_points = occ.points_in_area >= std::max<std::size_t>(o.min_area_points, 1);
+    const bool enough_points = reading.occupancy.points_in_area >= std::max<std::size_t>(o.min_area_points, 1);
     if (!enough_points) {
       if (!cone) cone.emplace(frame);
       if (!cone->sees(S_T_W * o.area.center)) continue;
     }
-    if (by_sight) out.push_back(m.classify(*half, look_at_half_cells(frame, **camera, W_T_S, o.area, o.grid)));
-    else if (half) out.push_back(m.classify(*half));
-    else out.push_back(m.classify(signature_from_counts(occ.counts, o.min_points), occ.points_in_area));
+    out.push_back(m.classify(reading));
   }
   return out;
 }

@@ -107,6 +107,7 @@ TEST(ScoringChoice, RenderedWindowsGetTheScoreThatReadsThemBetter) {
   // The score alone: without the closed label's own reject threshold the site gives it.
   cbostm::ObjectSpec window = site.object("window_201");
   window.reject_below = {};
+  window.visibility = false;  // the seed's binary signatures, every cell counted
   const std::vector<cbostm::Template> ts = cbostm::test::record_split(out, site, window);
   const cbostm::ObjectMatcher chosen(window, pointers(ts));
   ASSERT_TRUE(chosen.scoring_choice().has_value());

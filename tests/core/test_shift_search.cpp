@@ -10,6 +10,8 @@
 #include "temp_dir.hpp"
 #include "test_frames.hpp"
 
+#include <cbostm/core/frame_camera.hpp>
+
 #include <gtest/gtest.h>
 
 namespace {
@@ -132,9 +134,14 @@ TEST(ShiftSearch, ASceneEightCentimetresOffMatchesItsTemplateBetter) {
   cbostm::SiteClassifier sc(site, store);
   const auto results = sc.classify(off, off.W_T_S);
   ASSERT_EQ(results.size(), 1U);
-  EXPECT_DOUBLE_EQ(results[0].score, with.score);
-  EXPECT_EQ(results[0].shift, with.shift);
-  EXPECT_EQ(results[0].signature, with.signature);
+  // It reads them over the pixels the area projects to, and by sight: as the matcher does given the camera.
+  const auto K = cbostm::frame_camera(off);
+  ASSERT_TRUE(K);
+  const auto seen = search.classify(off, off.W_T_S, &*K);
+  EXPECT_EQ(seen.points, with.points);
+  EXPECT_DOUBLE_EQ(results[0].score, seen.score);
+  EXPECT_EQ(results[0].shift, seen.shift);
+  EXPECT_EQ(results[0].signature, seen.signature);
 }
 
 TEST(ShiftSearch, SiteKeyIsABoolean) {

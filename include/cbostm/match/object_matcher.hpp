@@ -16,6 +16,14 @@ namespace cbostm {
 // Everything one object needs to be classified, worked out once from its templates: the score
 // (`auto` resolved by choose_scoring), the reject threshold in force and, for the discriminative
 // score, the voxel weights.
+// What one frame holds of one area, read once: the counts (half cells for the shift search or
+// visibility), and what the frame saw of it where it can tell.
+struct AreaReading {
+  std::optional<HalfCellOccupancy> half;
+  AreaOccupancy occupancy;             // at zero shift
+  std::optional<HalfCellSight> sight;
+};
+
 class ObjectMatcher {
  public:
   ObjectMatcher(const ObjectSpec& object, std::vector<const Template*> templates);
@@ -33,6 +41,11 @@ class ObjectMatcher {
   // frame saw of the area (the overload above).
   [[nodiscard]] Classification classify(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
                                         const PinholeIntrinsics* K = nullptr) const;
+  // The two halves of that: read the area (only the pixels it projects to when K is given), then
+  // classify what was read.
+  [[nodiscard]] AreaReading read(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
+                                 const PinholeIntrinsics* K = nullptr) const;
+  [[nodiscard]] Classification classify(const AreaReading& reading) const;
 
   // Every template carries its sight and the object has visibility on (see classify).
   [[nodiscard]] bool matches_by_sight() const { return by_sight_; }
