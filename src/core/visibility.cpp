@@ -46,6 +46,7 @@ HalfCellSight look_at_half_cells(const FrameView& frame, const PinholeIntrinsics
   out.sight.assign(n, Sight::out_of_view);
   out.return_depth.assign(n, std::numeric_limits<float>::quiet_NaN());
   out.sample_depth.assign(n, std::numeric_limits<float>::quiet_NaN());
+  out.blocked_from_outside.assign(n, false);
 
   // Half cell h along an axis spans [h - 1, h) half cells from the area's corner: its centre is at
   // (h - 0.5) half cells.
@@ -56,6 +57,12 @@ HalfCellSight look_at_half_cells(const FrameView& frame, const PinholeIntrinsics
   const Eigen::Vector3d step_x = S_T_A.linear().col(0) * half_cell.x();
   const Eigen::Vector3d step_y = S_T_A.linear().col(1) * half_cell.y();
   const Eigen::Vector3d step_z = S_T_A.linear().col(2) * half_cell.z();
+  // Whether a return lies in the area grown by half a cell (the half cells' extent), in A's frame.
+  const Eigen::Isometry3d A_T_S = S_T_A.inverse();
+  const Eigen::Vector3d reach = 0.5 * area.size + half_cell;
+  const auto inside_area = [&](const Eigen::Vector3f& p_S) {
+    return ((A_T_S * p_S.cast<double>()).cwiseAbs().array() <= reach.array()).all();
+  };
   const auto W = static_cast<long>(K.width);
   const auto H = static_cast<long>(K.height);
   constexpr double kNearPlane = 1e-3;  // [m] a sample this close to the camera plane projects nowhere sensible
@@ -72,13 +79,15 @@ HalfCellSight look_at_half_cells(const FrameView& frame, const PinholeIntrinsics
         if (!(u > -0.5 && u < static_cast<double>(W) - 0.5 && v > -0.5 && v < static_cast<double>(H) - 0.5)) continue;
         const long ui = std::lround(u);
         const long vi = std::lround(v);
-        const float d = frame.point(static_cast<std::size_t>(vi * W + ui)).z();
+        const Eigen::Vector3f q = frame.point(static_cast<std::size_t>(vi * W + ui));
+        const float d = q.z();
         if (!std::isfinite(d) || d <= 0.0F) {
           out.sight[i] = Sight::no_return;
           continue;
         }
         out.return_depth[i] = d;
         out.sight[i] = d >= p.z() - options.tolerance(p.z()) ? Sight::visible : Sight::occluded;
+        if (out.sight[i] == Sight::occluded) out.blocked_from_outside[i] = !inside_area(q);
       }
   return out;
 }
@@ -89,8 +98,9 @@ CellSight cell_sight(const HalfCellSight& half, const Eigen::Vector3i& shift) {
                             shift.z()));
   const GridShape& g = half.grid;
   const GridShape& f = half.fine;
-  CellSight out{Signature(g.cells()), Signature(g.cells()), Signature(g.cells())};
+  CellSight out{Signature(g.cells()), Signature(g.cells()), Signature(g.cells()), Signature(g.cells())};
   if (half.sight.size() != f.cells()) return out;
+  const bool blockers = half.blocked_from_outside.size() == f.cells();
   // Coarse cell c at shift s gathers half cells 2c + s + 1 and 2c + s + 2 along each axis, as
   // shifted_occupancy does.
   const Eigen::Vector3i first = shift + Eigen::Vector3i::Ones();
@@ -98,11 +108,14 @@ CellSight cell_sight(const HalfCellSight& half, const Eigen::Vector3i& shift) {
     for (int y = 0; y < g.ny; ++y)
       for (int x = 0; x < g.nx; ++x) {
         std::array<int, 4> votes{};
+        int from_outside = 0;
         for (int dz = 0; dz < 2; ++dz)
           for (int dy = 0; dy < 2; ++dy)
-            for (int dx = 0; dx < 2; ++dx)
-              ++votes[static_cast<std::size_t>(
-                  half.sight[f.index(2 * x + first.x() + dx, 2 * y + first.y() + dy, 2 * z + first.z() + dz)])];
+            for (int dx = 0; dx < 2; ++dx) {
+              const std::size_t h = f.index(2 * x + first.x() + dx, 2 * y + first.y() + dy, 2 * z + first.z() + dz);
+              ++votes[static_cast<std::size_t>(half.sight[h])];
+              from_outside += blockers && half.blocked_from_outside[h];
+            }
         const auto count = [&](Sight s) { return votes[static_cast<std::size_t>(s)]; };
         Sight s = Sight::out_of_view;
         if (count(Sight::visible) >= 4) s = Sight::visible;
@@ -113,6 +126,8 @@ CellSight cell_sight(const HalfCellSight& half, const Eigen::Vector3i& shift) {
           s = Sight::no_return;
         else if (count(Sight::visible) > count(Sight::out_of_view)) s = Sight::visible;
         out.set(g.index(x, y, z), s);
+        if (s == Sight::occluded && 2 * from_outside >= count(Sight::occluded))
+          out.blocked_from_outside.set(g.index(x, y, z));
       }
   return out;
 }
@@ -132,6 +147,7 @@ Blocker blocker_in_front(const HalfCellSight& half, const Signature& cells) {
             for (int dx = 1; dx <= 2; ++dx) {
               const std::size_t i = f.index(2 * x + dx, 2 * y + dy, 2 * z + dz);
               if (half.sight[i] != Sight::occluded) continue;
+              if (half.blocked_from_outside.size() == half.sight.size() && !half.blocked_from_outside[i]) continue;
               depths.push_back(half.return_depth[i]);
               gaps.push_back(half.sample_depth[i] - half.return_depth[i]);
             }

@@ -139,6 +139,10 @@ Evaluation evaluate_dataset(const std::filesystem::path& dataset, const Evaluati
       const ObjectInspection& o = r.objects.front();  // the one object asked for, always classified
       Prediction& p = ev.predictions[i];
       p = {relative_to(test[i].file, dataset), obj.id, obj.model, test[i].label, o.label, o.match.score};
+      if (const auto& v = o.match.visibility) {
+        p.seen_share = v->seen_share;
+        p.hidden_share = v->hidden_share;
+      }
       if (posed && !truth.empty()) {
         const PoseEstimate* est = o.pose ? &*o.pose : nullptr;
         // The estimate carries the symmetries ObjectPoser found in its reference when it loaded it.

@@ -120,7 +120,7 @@ Signature parse_bits(const yaml::Reader& r, const YAML::Node& node, const GridSh
 }
 
 CellSight parse_sight(const yaml::Reader& r, const YAML::Node& node, const GridShape& g) {
-  CellSight s{Signature(g.cells()), Signature(g.cells()), Signature(g.cells())};
+  CellSight s{Signature(g.cells()), Signature(g.cells()), Signature(g.cells()), Signature(g.cells())};
   parse_layers(r, node, g, "sight", '3', [&](std::size_t i, char c) { s.set(i, static_cast<Sight>(c - '0')); });
   return s;
 }

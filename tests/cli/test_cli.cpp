@@ -156,7 +156,8 @@ TEST_F(Cli, EvalScoresTheDatasetAndWritesItsReport) {
   std::istringstream rows(csv);
   std::string row;
   std::getline(rows, row);
-  EXPECT_EQ(row, "file,object,model,truth,predicted,score");
+  // The frames are organised: what each saw of its area follows the score.
+  EXPECT_EQ(row, "file,object,model,truth,predicted,score,seen_share,hidden_share");
   int n = 0, wrong = 0;
   while (std::getline(rows, row)) {
     if (row.empty()) continue;
@@ -164,7 +165,7 @@ TEST_F(Cli, EvalScoresTheDatasetAndWritesItsReport) {
     std::vector<std::string> cells;
     std::stringstream ss(row);
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    ASSERT_EQ(cells.size(), 6U) << row;
+    ASSERT_EQ(cells.size(), 8U) << row;
     wrong += cells[3] != cells[4];
   }
   EXPECT_EQ(n, 4 * 3 + 4 * 2);

@@ -41,6 +41,9 @@ struct HalfCellSight {
   std::vector<Sight> sight;        // per half cell, index fine.index(x, y, z)
   std::vector<float> return_depth;  // [m] optical depth the pixel measured (NaN: none or out of view)
   std::vector<float> sample_depth;  // [m] optical depth of the half cell's centre
+  // Occluded half cells whose blocker (the pixel's point) lies outside the area grown by half a
+  // cell: something between the sensor and the area, not the area's own contents.
+  std::vector<bool> blocked_from_outside;
 };
 
 // Looks at every half cell of `area` in `frame`, an organised frame whose pixels follow `K`
@@ -59,6 +62,9 @@ struct CellSight {
   Signature occluded;   // something in front hid it
   Signature no_return;  // the pixels returned nothing
   // out of view: none of the three
+  // Of the occluded cells, those most of whose occluded half cells were hidden by something outside
+  // the area (HalfCellSight::blocked_from_outside). Read off a frame; not stored in templates.
+  Signature blocked_from_outside;
   [[nodiscard]] std::size_t size() const { return visible.size(); }
   [[nodiscard]] Sight at(std::size_t i) const {
     if (visible.test(i)) return Sight::visible;
@@ -67,7 +73,9 @@ struct CellSight {
     return Sight::out_of_view;
   }
   void set(std::size_t i, Sight s);
-  friend bool operator==(const CellSight&, const CellSight&) = default;
+  friend bool operator==(const CellSight& a, const CellSight& b) {
+    return a.visible == b.visible && a.occluded == b.occluded && a.no_return == b.no_return;
+  }
 };
 [[nodiscard]] CellSight cell_sight(const HalfCellSight& half, const Eigen::Vector3i& shift = Eigen::Vector3i::Zero());
 

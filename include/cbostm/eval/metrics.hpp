@@ -19,6 +19,9 @@ struct Site;
 struct Prediction {
   std::string file, object, model, truth, predicted;
   double score = std::numeric_limits<double>::quiet_NaN();  // NaN = not given
+  // What the frame saw of the area (AreaVisibility); NaN where it could not tell. Written, not read.
+  double seen_share = std::numeric_limits<double>::quiet_NaN();
+  double hidden_share = std::numeric_limits<double>::quiet_NaN();
 };
 
 // All fractions in [0, 1].
@@ -85,6 +88,7 @@ inline constexpr std::size_t kMaxLabelsPerModel = 256;
 // Atomic: the file appears complete or not at all.
 void write_predictions_csv(const std::filesystem::path& path,
                            const std::vector<Prediction>& predictions);
+// When a prediction has them, the columns seen_share and hidden_share follow the score.
 // The same, and when `poses` is not empty the columns pose (yes/no), pose_reason, fitness,
 // angle_deg, position_error_m, rotation_error_deg, angle_error_deg, from the observation with the
 // same file (empty fields for frames without one, and for values that do not apply).

@@ -111,7 +111,7 @@ struct ObjectSpec {
   // obstructed (its `obstructed` label, or on_reject) whatever the best match (site file key
   // `obstructed_above`, in [0, 1]; 1 turns the finding off).
   double obstructed_above = kDefaultObstructedAbove;
-  static constexpr double kDefaultObstructedAbove = 0.3;
+  static constexpr double kDefaultObstructedAbove = 0.12;
   // The object state estimator: label -> state (site file key `states`); a label not listed is its own state.
   std::map<std::string, std::string> states;
   std::optional<Expectation> expect;
