@@ -115,7 +115,7 @@ Classification ObjectMatcher::classify(const HalfCellOccupancy& half, const Half
     const Blocker b = blocker_in_front(sight, occluded);
     v.blocker_depth = b.depth;
     v.blocker_gap = b.gap;
-    v.obstructed = v.hidden_share > object_.obstructed_above;
+    v.obstructed = v.hidden_share > object_.obstruction_limit();
   }
   if (v.obstructed) {  // not accepted, as a score below the threshold is not
     c.rejected = true;

@@ -240,9 +240,9 @@ ObjectSpec parse_object(const yaml::Reader& r, const YAML::Node& node) {
   if (node["shift_search"].IsDefined()) o.shift_search = r.boolean(node, "shift_search");
   if (node["visibility"].IsDefined()) o.visibility = r.boolean(node, "visibility");
   if (node["obstructed_above"].IsDefined()) {
-    o.obstructed_above = r.number(node, "obstructed_above");
-    if (!(o.obstructed_above >= 0.0 && o.obstructed_above <= 1.0))
-      r.fail(node["obstructed_above"], "obstructed_above", fmt::format("{} is outside [0, 1]", o.obstructed_above));
+    const double v = r.number(node, "obstructed_above");
+    if (!(v >= 0.0 && v <= 1.0)) r.fail(node["obstructed_above"], "obstructed_above", fmt::format("{} is outside [0, 1]", v));
+    o.obstructed_above = v;
   }
   if (const YAML::Node st = node["states"]; st.IsDefined()) {
     if (!st.IsMap()) r.fail(st, "states", "expected a map label -> state, e.g. { open_45: open }");

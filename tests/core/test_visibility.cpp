@@ -335,7 +335,7 @@ TEST_F(ObstructionOutsideTheArea, IsReportedObstructedWithTheBlockersDistance) {
 }
 
 TEST_F(ObstructionOutsideTheArea, ThePartHiddenDecidesWhereverTheBlockerStands) {
-  // The box moved sideways hides less and less of the area; beyond obstructed_above it is reported
+  // The box moved sideways hides less and less of the area; beyond the object's obstruction_limit() it is reported
   // obstructed however well the part still seen matches, below it the extinguisher is present.
   const cbostm::ObjectMatcher m(site_.objects[0], pointers_);
   int obstructed = 0, clear = 0;
@@ -343,7 +343,7 @@ TEST_F(ObstructionOutsideTheArea, ThePartHiddenDecidesWhereverTheBlockerStands) 
     const auto f = extinguisher_frame("obstructed", 41, y);
     const auto c = m.classify(f, f.W_T_S, &*f.intrinsics);
     ASSERT_TRUE(c.visibility);
-    if (c.visibility->hidden_share > site_.objects[0].obstructed_above) {
+    if (c.visibility->hidden_share > site_.objects[0].obstruction_limit()) {
       EXPECT_EQ(c.label, "obstructed") << "y " << y;
       ++obstructed;
     } else if (c.visibility->hidden_share < 0.1) {

@@ -22,7 +22,7 @@ struct AreaVisibility {
   // them; NaN where none was in front (the pixels returned nothing).
   double blocker_depth = std::numeric_limits<double>::quiet_NaN();
   double blocker_gap = std::numeric_limits<double>::quiet_NaN();
-  bool obstructed = false;  // hidden_share >= the object's obstructed_above: the label says so
+  bool obstructed = false;  // hidden_share > the object's obstruction_limit(): the label says so
   CellSight sight;          // each cell at zero shift
 };
 

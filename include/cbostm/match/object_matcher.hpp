@@ -34,7 +34,7 @@ class ObjectMatcher {
   // From the half-cell counts and what the frame saw of them (look_at_half_cells): shifts searched
   // as the site says; where the templates carry their sight too (matches_by_sight()), only the
   // cells the frame could tell about are compared, and an area hidden beyond the object's
-  // obstructed_above is reported obstructed (Classification::visibility).
+  // obstruction_limit() is reported obstructed (Classification::visibility).
   [[nodiscard]] Classification classify(const HalfCellOccupancy& half, const HalfCellSight& sight) const;
   // Registers, crops, voxelises and classifies in one go; searches shifts when the object's
   // shift_search is on. With `K`, the camera of an organised frame, it also looks at what the

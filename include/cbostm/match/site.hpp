@@ -109,9 +109,15 @@ struct ObjectSpec {
   bool visibility = true;
   // Of the cells every template saw, the share a frame may not see before the object is reported
   // obstructed (its `obstructed` label, or on_reject) whatever the best match (site file key
-  // `obstructed_above`, in [0, 1]; 1 turns the finding off).
-  double obstructed_above = kDefaultObstructedAbove;
-  static constexpr double kDefaultObstructedAbove = 0.12;
+  // `obstructed_above`, in [0, 1]; 1 turns the finding off). Unset: obstruction_limit().
+  std::optional<double> obstructed_above;
+  // Chosen on simulated seeds for objects with an `obstructed` label (docs/method.md#visibility);
+  // for the others, whose frames were never obstructed in any data measured, half the area.
+  static constexpr double kObstructedAboveWithLabel = 0.05;
+  static constexpr double kObstructedAboveOtherwise = 0.5;
+  [[nodiscard]] double obstruction_limit() const {
+    return obstructed_above.value_or(has_label("obstructed") ? kObstructedAboveWithLabel : kObstructedAboveOtherwise);
+  }
   // The object state estimator: label -> state (site file key `states`); a label not listed is its own state.
   std::map<std::string, std::string> states;
   std::optional<Expectation> expect;
