@@ -83,10 +83,13 @@ Classification ObjectMatcher::classify(const HalfCellOccupancy& half) const {
 Classification ObjectMatcher::classify(const HalfCellOccupancy& half, const HalfCellSight& sight) const {
   const std::vector<Eigen::Vector3i> only_zero{Eigen::Vector3i::Zero()};
   const std::vector<Eigen::Vector3i>& shifts = object_.shift_search ? search_shifts() : only_zero;
+  // The sight at zero shift stands for every placement, as a template's does among the templates:
+  // half a cell moves it little, and reading it once costs an eighth of reading it nine times.
+  const CellSight seen = cell_sight(sight, Eigen::Vector3i::Zero());
   std::vector<ShiftedSignature> candidates;
   for (const Eigen::Vector3i& s : shifts) {
     ShiftedSignature c{s, signature_from_counts(shifted_occupancy(half, s).counts, object_.min_points), {}};
-    if (by_sight_) c.known = detail::known_cells(c.signature, cell_sight(sight, s));
+    if (by_sight_) c.known = detail::known_cells(c.signature, seen);
     candidates.push_back(std::move(c));
   }
   const AreaOccupancy zero = shifted_occupancy(half, Eigen::Vector3i::Zero());
@@ -99,7 +102,7 @@ Classification ObjectMatcher::classify(const HalfCellOccupancy& half, const Half
   // What the frame saw of the cells every template saw: the share hidden decides an obstruction,
   // whatever the best match (a blocker wholly outside the area leaves the visible part matching).
   AreaVisibility v;
-  v.sight = cell_sight(sight, Eigen::Vector3i::Zero());
+  v.sight = seen;
   const Signature& occupied = candidates.front().signature;
   v.expected = expected_.count();
   if (v.expected > 0) {
