@@ -11,6 +11,8 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
+
 #include <memory>
 
 namespace cboscan {
@@ -32,7 +34,18 @@ void print_text(const std::string& file, const cbostm::ObjectInspection& o) {
   fmt::print("{}  {} ({}): {}  score {:.3f}", file, c.object_id, c.model, o.label, c.score);
   if (!c.runner_up.empty()) fmt::print("  runner-up {} {:.3f}", c.runner_up, c.runner_up_score);
   fmt::print("  points {}", c.points);
-  if (c.rejected) fmt::print("  (best match {} below the reject threshold {:.3f})", c.best_match, c.threshold);
+  if (c.visibility && c.visibility->obstructed) {
+    const cbostm::AreaVisibility& v = *c.visibility;
+    fmt::print("  ({:.0f} % of the area hidden", 100.0 * v.hidden_share);
+    if (std::isfinite(v.blocker_depth))
+      fmt::print(" by something {:.2f} m from the sensor, {:.2f} m in front of it", v.blocker_depth, v.blocker_gap);
+    else
+      fmt::print(": no return where the templates had one");
+    fmt::print("; best match {} {:.3f})", c.best_match, c.score);
+  } else if (c.rejected) {
+    fmt::print("  (best match {} below the reject threshold {:.3f})", c.best_match, c.threshold);
+  }
+  if (c.visibility && !c.visibility->obstructed) fmt::print("  seen {:.0f} %", 100.0 * c.visibility->seen_share);
   if (o.pose) {
     const Eigen::Vector3d xyz = o.pose->W_T_O.translation();
     const Eigen::Vector3d rpy = cbostm::rpy_deg_from_rotation(o.pose->W_T_O.linear());
