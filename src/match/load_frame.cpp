@@ -30,8 +30,17 @@ const RobotSpec* robot_of(const Site* site, const std::string& robot) {
 
 Frame load_frame(const std::filesystem::path& path, const DepthInput& depth, const Site* site,
                  const std::string& robot) {
-  if (!is_depth_image_path(path)) return read_frame(path);
   const RobotSpec* spec = robot_of(site, robot);
+  if (!is_depth_image_path(path)) {
+    // An organised cloud's camera, where the caller or the robot's entry gives one (frame_camera
+    // checks it against the points before the areas are projected with it).
+    Frame frame = read_frame(path);
+    if (frame.organised()) {
+      if (depth.camera) frame.intrinsics = depth.camera->K;
+      else if (spec != nullptr && spec->intrinsics) frame.intrinsics = *spec->intrinsics;
+    }
+    return frame;
+  }
   std::optional<DepthCamera> camera = depth.camera ? depth.camera : camera_beside(path);
   if (!camera && spec != nullptr && spec->intrinsics) camera = DepthCamera{*spec->intrinsics, spec->depth_scale};
   if (!camera) {

@@ -4,6 +4,8 @@
 #include <cbostm/core/frame_camera.hpp>
 #include <cbostm/core/occupancy.hpp>
 #include <cbostm/core/visibility.hpp>
+#include <cbostm/io/frame_io.hpp>
+#include <cbostm/match/load_frame.hpp>
 #include <cbostm/match/object_matcher.hpp>
 #include <cbostm/match/recorder.hpp>
 #include <cbostm/match/site.hpp>
@@ -14,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -175,16 +178,66 @@ TEST(Visibility, RefusesIntrinsicsOfAnotherSize) {
   EXPECT_THROW((void)cbostm::look_at_half_cells(s.frame, wrong, s.frame.W_T_S, s.area, s.grid), cbostm::Error);
 }
 
-TEST(Visibility, FrameCameraPrefersTheGivenIntrinsics) {
+TEST(Visibility, FrameCameraTakesTheGivenIntrinsicsWhereThePointsAgree) {
   HandBuiltScene s;
+  // Without a given camera: the one estimated from the points.
+  const auto estimated = cbostm::frame_camera(s.frame);
+  ASSERT_TRUE(estimated);
+  EXPECT_NEAR(estimated->fx, s.K.fx, 0.1);
+  EXPECT_NEAR(estimated->cx, s.K.cx, 0.1);
+  // Given (a robot's site entry, a depth image's camera_info): that one, exactly.
   s.frame.intrinsics = s.K;
-  const auto K = cbostm::frame_camera(s.frame);
+  s.frame.intrinsics->fx += 0.05;  // within half a pixel at the corners
+  auto K = cbostm::frame_camera(s.frame);
   ASSERT_TRUE(K);
-  EXPECT_DOUBLE_EQ(K->fx, s.K.fx);
+  EXPECT_DOUBLE_EQ(K->fx, s.K.fx + 0.05);
+  // Given but not the camera the points follow (another mode, a registered cloud): the estimate.
+  s.frame.intrinsics->fx = s.K.fx * 1.2;
+  K = cbostm::frame_camera(s.frame);
+  ASSERT_TRUE(K);
+  EXPECT_NEAR(K->fx, s.K.fx, 0.1);
+  // Of another size: ignored.
+  s.frame.intrinsics = s.K;
+  s.frame.intrinsics->width = 640;
+  K = cbostm::frame_camera(s.frame);
+  ASSERT_TRUE(K);
+  EXPECT_EQ(K->width, s.K.width);
+  // A frame without a single return keeps the camera it was given, and reads all no return.
+  cbostm::Frame empty = s.frame;
+  std::fill(empty.points.begin(), empty.points.end(), Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  empty.intrinsics = s.K;
+  K = cbostm::frame_camera(empty);
+  ASSERT_TRUE(K);
+  const auto sight = cbostm::cell_sight(cbostm::look_at_half_cells(empty, *K, empty.W_T_S, s.area, s.grid));
+  EXPECT_EQ(sight.no_return.count(), s.grid.cells());
+  empty.intrinsics.reset();
+  EXPECT_FALSE(cbostm::frame_camera(empty));
+  // Unorganised: none.
   cbostm::Frame unorganised = s.frame;
   unorganised.width = static_cast<std::uint32_t>(unorganised.points.size());
   unorganised.height = 1;
   EXPECT_FALSE(cbostm::frame_camera(unorganised));
+}
+
+TEST(Visibility, AnOrganisedCloudOfARobotTakesItsSensorsIntrinsics) {
+  const HandBuiltScene s;
+  cbostm::test::TempDir dir;
+  cbostm::write_pcd(dir / "f.pcd", s.frame);
+  std::ostringstream site_text;
+  site_text.precision(17);
+  site_text << "robots:\n  r1:\n    sensor:\n      xyz: [0, 0, 1]\n      rpy: [-90, 0, -90]\n"
+            << "      intrinsics: { width: " << s.K.width << ", height: " << s.K.height << ", fx: " << s.K.fx
+            << ", fy: " << s.K.fy << ", cx: " << s.K.cx << ", cy: " << s.K.cy << " }\n"
+            << "objects:\n  - id: a\n    model: m\n    area: { center: [2.6, 0, 1], size: [0.84, 1.2, 1.0] }\n"
+            << "    grid: [6, 4, 5]\n    labels: [x]\n";
+  const cbostm::Site site = cbostm::load_site(dir.write("site.yaml", site_text.str()));
+  const cbostm::Frame with = cbostm::load_frame(dir / "f.pcd", {}, &site, "r1");
+  ASSERT_TRUE(with.intrinsics);
+  EXPECT_DOUBLE_EQ(with.intrinsics->fx, s.K.fx);
+  EXPECT_DOUBLE_EQ(cbostm::frame_camera(with)->fx, s.K.fx);
+  const cbostm::Frame without = cbostm::load_frame(dir / "f.pcd", {}, &site, "");
+  EXPECT_FALSE(without.intrinsics);
+  EXPECT_NEAR(cbostm::frame_camera(without)->fx, s.K.fx, 0.1);  // estimated from the points
 }
 
 // An extinguisher on a wall, its area drawn tight (0.3 m deep); templates of `present` and

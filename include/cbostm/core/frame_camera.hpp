@@ -8,9 +8,11 @@
 
 namespace cbostm {
 
-// `frame.intrinsics` when it fits the frame (same width and height, positive focal lengths);
-// otherwise, for an organised frame, estimate_intrinsics(frame) (intrinsics_estimate.hpp); nullopt for an
-// unorganised frame, or one whose points do not follow a pinhole camera.
+// For an organised frame: `frame.intrinsics` (the camera the source gave: a depth image's, or the
+// robot's sensor entry in the site file) when it has the frame's size and agrees with the camera
+// estimated from the points (estimate_intrinsics, intrinsics_estimate.hpp) to half a pixel, or
+// nothing could be estimated (a frame nearly without returns); otherwise the estimated camera.
+// nullopt for an unorganised frame, or one without a given camera whose points do not follow one.
 [[nodiscard]] std::optional<PinholeIntrinsics> frame_camera(const FrameView& frame);
 
 }  // namespace cbostm
