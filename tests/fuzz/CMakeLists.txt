@@ -43,7 +43,7 @@ if(CBOSTM_FUZZ)
   cbostm_link_pcl(cbostm_readers_fuzz)
   # The site, template and predictions readers with what they call, instrumented the same way.
   set(file_reader_sources match/site.cpp match/camera_intrinsics.cpp match/yaml_util.cpp match/template_store.cpp core/rotation.cpp
-      core/area.cpp core/hinge.cpp core/occupancy.cpp core/frame_view.cpp core/error.cpp util/atomic_file.cpp
+      core/area.cpp core/hinge.cpp core/occupancy.cpp core/visibility.cpp core/frame_view.cpp core/error.cpp util/atomic_file.cpp
       eval/predictions_csv.cpp)
   list(TRANSFORM file_reader_sources PREPEND ${PROJECT_SOURCE_DIR}/src/)
   add_library(cbostm_file_readers_fuzz STATIC ${file_reader_sources})
