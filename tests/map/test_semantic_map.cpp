@@ -89,6 +89,11 @@ class Map : public ::testing::Test {
       p.fitness = 0.8;
       p.rmse = 0.01;
       o.pose = p;
+      if (label == "obstructed") {
+        o.seen_share = 0.2;
+        o.hidden_share = 0.8;
+        o.blocker_depth = 1.4;
+      }
       obs_id = map.add_observation(o);
       for (auto& e : events) {
         e.evidence = {obs_id};
@@ -162,6 +167,26 @@ TEST_F(Map, ObservationsAlertsAndTheirEvidenceRoundTrip) {
   EXPECT_EQ(h[2].stamp, 3000);
   EXPECT_EQ(map.history("ext_1", 2).front().stamp, 2000);
   EXPECT_EQ(map.counts().observations, 3u);
+}
+
+TEST_F(Map, WhatTheFrameSawOfTheAreaIsKept) {
+  SemanticMap map(dir_ / "map.db");
+  map.transaction([&] { map.sync_objects(site_); });
+  (void)frame(map, 1000, "present");
+  (void)frame(map, 2000, "obstructed");
+  const auto h = map.history("ext_1", 10);
+  ASSERT_EQ(h.size(), 2U);
+  const auto& obstructed = h[0].label == "obstructed" ? h[0] : h[1];
+  const auto& present = h[0].label == "obstructed" ? h[1] : h[0];
+  ASSERT_TRUE(obstructed.hidden_share && obstructed.seen_share && obstructed.blocker_depth);
+  EXPECT_DOUBLE_EQ(*obstructed.hidden_share, 0.8);
+  EXPECT_DOUBLE_EQ(*obstructed.seen_share, 0.2);
+  EXPECT_DOUBLE_EQ(*obstructed.blocker_depth, 1.4);
+  EXPECT_FALSE(present.hidden_share || present.seen_share || present.blocker_depth);  // NULL: could not tell
+  const std::string json = cbostm::map_observation_json(obstructed);  // what `map history --json` prints
+  EXPECT_NE(json.find("\"hidden_share\":0.8"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"blocker_depth\":1.4"), std::string::npos) << json;
+  EXPECT_NE(cbostm::map_observation_json(present).find("\"hidden_share\":null"), std::string::npos);
 }
 
 TEST_F(Map, AFailedFrameLeavesNothingBehind) {

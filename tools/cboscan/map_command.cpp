@@ -24,6 +24,13 @@ struct MapOptions {
 
 std::string when(double stamp) { return cbostm::iso8601_utc(stamp).substr(0, 19) + "Z"; }
 
+// What the frame saw of the area, where something hid part of it.
+std::string sight_note(const cbostm::MapObservation& o) {
+  std::string s = fmt::format("{:.0f} % of the area hidden", 100.0 * *o.hidden_share);
+  if (o.blocker_depth) s += fmt::format(" by something {:.2f} m from the sensor", *o.blocker_depth);
+  return s;
+}
+
 void show(const MapOptions& o) {
   const cbostm::SemanticMap map(o.map, cbostm::SemanticMap::Access::read_only);
   const auto objects = map.objects();
@@ -48,6 +55,7 @@ void show(const MapOptions& o) {
       const auto& t = l.pose->W_T_O.translation();
       fmt::print("{:<20} pose xyz [{:.3f}, {:.3f}, {:.3f}] fitness {:.2f}\n", "", t.x(), t.y(), t.z(), l.pose->fitness);
     }
+    if (l.hidden_share && *l.hidden_share > 0.0) fmt::print("{:<20} {}\n", "", sight_note(l));
   }
   const auto c = map.counts();
   fmt::print("{} frames ({} skipped), {} observations, {} alerts ({} open)\n", c.frames, c.skipped, c.observations,
@@ -67,6 +75,7 @@ void history(const MapOptions& o) {
     fmt::print("{}  {:<6} {:<12} {:<12} score {:.3f}", when(h.stamp), h.robot, h.state, h.label, h.score);
     if (!h.runner_up.empty()) fmt::print("  runner-up {} {:.3f}", h.runner_up, h.runner_up_score);
     if (h.rejected) fmt::print("  (rejected)");
+    if (h.hidden_share && *h.hidden_share > 0.0) fmt::print("  {}", sight_note(h));
     if (!h.truth.empty() && h.truth != h.label) fmt::print("  truth {}", h.truth);
     fmt::print("  {}\n", h.frame);
   }
