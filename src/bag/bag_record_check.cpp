@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <set>
@@ -128,16 +129,53 @@ void check_index(const std::vector<std::uint8_t>& data, const LastChunk& chunk, 
   }
 }
 
-}  // namespace
+// Where the records come from: a file, read and seeked over (message data is not loaded), or
+// bytes in memory (fuzz_bag_messages). Both are read by check_records below, the one check.
+class FileSource {
+ public:
+  explicit FileSource(const std::filesystem::path& path) : in_(path, std::ios::binary) {
+    if (in_) {
+      in_.seekg(0, std::ios::end);
+      size_ = static_cast<std::uint64_t>(in_.tellg());
+      in_.seekg(0);
+    }
+  }
+  [[nodiscard]] bool opened() const { return static_cast<bool>(in_); }
+  [[nodiscard]] std::uint64_t size() const { return size_; }
+  bool read(std::uint8_t* to, std::uint64_t n) {
+    return static_cast<bool>(in_.read(reinterpret_cast<char*>(to), static_cast<std::streamsize>(n)));
+  }
+  void skip(std::uint64_t n) { in_.seekg(static_cast<std::streamoff>(n), std::ios::cur); }
 
-void check_bag_records(const std::filesystem::path& path, const std::string& name) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("{}: cannot be opened", name));
-  in.seekg(0, std::ios::end);
-  const std::uint64_t file_size = static_cast<std::uint64_t>(in.tellg());
-  in.seekg(0);
-  std::string version(kVersionLine.size(), '\0');
-  if (!in.read(version.data(), static_cast<std::streamsize>(version.size())) || version != kVersionLine)
+ private:
+  std::ifstream in_;
+  std::uint64_t size_ = 0;
+};
+
+class MemorySource {
+ public:
+  MemorySource(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  [[nodiscard]] std::uint64_t size() const { return size_; }
+  bool read(std::uint8_t* to, std::uint64_t n) {
+    if (n > size_ - at_) return false;
+    if (n > 0) std::memcpy(to, data_ + at_, static_cast<std::size_t>(n));
+    at_ += static_cast<std::size_t>(n);
+    return true;
+  }
+  void skip(std::uint64_t n) { at_ += static_cast<std::size_t>(std::min<std::uint64_t>(n, size_ - at_)); }
+
+ private:
+  const std::uint8_t* data_;
+  std::size_t size_;
+  std::size_t at_ = 0;
+};
+
+template <typename Source>
+void check_records(Source& in, const std::string& name) {
+  const std::uint64_t file_size = in.size();
+  std::uint8_t version[kVersionLine.size()];
+  if (!in.read(version, sizeof version) ||
+      std::string_view(reinterpret_cast<const char*>(version), sizeof version) != kVersionLine)
     throw Error(fmt::format("{}: not a readable ROS bag: it does not start with {} (a bag of format 2.0)", name,
                             io::quote_value(kVersionLine.substr(0, kVersionLine.size() - 1))));
   std::uint64_t at = kVersionLine.size();
@@ -146,7 +184,7 @@ void check_bag_records(const std::filesystem::path& path, const std::string& nam
   LastChunk chunk;
   const auto read_length = [&](std::uint64_t record) {
     std::uint8_t b[4];
-    if (file_size - at < 4 || !in.read(reinterpret_cast<char*>(b), 4))
+    if (file_size - at < 4 || !in.read(b, 4))
       throw Error(fmt::format("{}: not a readable ROS bag: the record at byte {} is cut off (truncated file?)", name,
                               record));
     at += 4;
@@ -161,7 +199,7 @@ void check_bag_records(const std::filesystem::path& path, const std::string& nam
     const std::uint64_t record = at;
     const std::uint32_t header_length = read_length(record);
     buffer.resize(header_length);
-    if (!in.read(reinterpret_cast<char*>(buffer.data()), header_length))
+    if (!in.read(buffer.data(), header_length))
       throw Error(fmt::format("{}: not a readable ROS bag: cannot read the record at byte {}", name, record));
     const HeaderFields header = check_fields(buffer.data(), header_length, name, at);
     at += header_length;
@@ -182,16 +220,29 @@ void check_bag_records(const std::filesystem::path& path, const std::string& nam
                               name, record, header.chunk_pos));
     if (inner || header.op == kOpConnection || header.op == kOpIndexData) {
       buffer.resize(data_length);
-      if (!in.read(reinterpret_cast<char*>(buffer.data()), data_length))
+      if (!in.read(buffer.data(), data_length))
         throw Error(fmt::format("{}: not a readable ROS bag: cannot read the record at byte {}", name, record));
       if (inner) chunk.record_starts = check_records_in(buffer, name, at);
       else if (header.op == kOpIndexData) check_index(buffer, chunk, name, at);
       else (void)check_fields(buffer.data(), data_length, name, at);
     } else {
-      in.seekg(data_length, std::ios::cur);
+      in.skip(data_length);
     }
     at += data_length;
   }
+}
+
+}  // namespace
+
+void check_bag_records(const std::filesystem::path& path, const std::string& name) {
+  FileSource in(path);
+  if (!in.opened()) throw Error(fmt::format("{}: cannot be opened", name));
+  check_records(in, name);
+}
+
+void check_bag_record_bytes(const std::uint8_t* data, std::size_t size, const std::string& name) {
+  MemorySource in(data, size);
+  check_records(in, name);
 }
 
 }  // namespace cbostm::bag

@@ -6,6 +6,8 @@
 // byte offset, instead. Top-level records, uncompressed chunks' records and connection headers
 // are checked; the records inside bz2/lz4 chunks are not (the decompressors check their own bounds,
 // but what they give rosbag is not checked). A streaming pass: it seeks over message data.
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -13,5 +15,8 @@ namespace cbostm::bag {
 
 // Throws cbostm::Error "<name>: not a readable ROS bag: <what, at which byte>".
 void check_bag_records(const std::filesystem::path& path, const std::string& name);
+
+// The same check over a bag's bytes in memory (fuzz_bag_messages checks it without a file).
+void check_bag_record_bytes(const std::uint8_t* data, std::size_t size, const std::string& name);
 
 }  // namespace cbostm::bag
