@@ -8,10 +8,10 @@ cbostm_add_component(bag
   PUBLIC cbostm::io
   PRIVATE fmt::fmt)
 if(CBOSTM_WITH_ROS)
-  target_sources(cbostm_bag PRIVATE ros_bag_file.cpp)
-  # ROS 1's generated message headers use std::allocator<void>::rebind, gone in C++20: this one
-  # file is C++17 (the flag comes after the target's -std=c++20, so it wins).
-  set_source_files_properties(ros_bag_file.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
+  target_sources(cbostm_bag PRIVATE ros_bag_file.cpp serialized_messages.cpp)
+  # ROS 1's generated message headers use std::allocator<void>::rebind, gone in C++20: these two
+  # files are C++17 (the flag comes after the target's -std=c++20, so it wins).
+  set_source_files_properties(ros_bag_file.cpp serialized_messages.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
   target_link_libraries(cbostm_bag PRIVATE cbostm_ros_bag)
 else()
   target_sources(cbostm_bag PRIVATE ros_bag_unavailable.cpp)

@@ -3,7 +3,7 @@
 #include "bag/ros_bag_file.hpp"
 
 #include "bag/bag_record_check.hpp"
-#include "bag/serialized_lengths.hpp"
+#include "bag/serialized_messages.hpp"
 
 #include <cbostm/bag/bag_frames.hpp>
 #include <cbostm/core/error.hpp>
@@ -38,20 +38,14 @@ std::string beyond_tolerance(double tolerance) {
   return out.str();
 }
 
-// The message's serialized bytes hold every length they claim (serialized_lengths.hpp).
-bool lengths_fit(const rosbag::MessageInstance& m, SerializedType type) {
-  std::vector<std::uint8_t> bytes(m.size());
+// The message's serialized bytes into `bytes`; false when its definition is not T's (not decoded).
+template <typename T>
+bool bytes_of(const rosbag::MessageInstance& m, std::vector<std::uint8_t>& bytes) {
+  if (m.getMD5Sum() != ros::message_traits::MD5Sum<T>::value()) return false;
+  bytes.resize(m.size());
   ros::serialization::OStream out(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
   m.write(out);
-  return serialized_lengths_fit(bytes.data(), bytes.size(), type);
-}
-
-// The message as T when its definition is T's and its lengths fit its bytes; else null.
-template <typename T>
-boost::shared_ptr<T> decode(const rosbag::MessageInstance& m, SerializedType type, bool& lengths_ok) {
-  if (m.getMD5Sum() != ros::message_traits::MD5Sum<T>::value()) return nullptr;
-  lengths_ok = lengths_fit(m, type);
-  return lengths_ok ? m.instantiate<T>() : nullptr;
+  return true;
 }
 
 // tf2 takes frame ids without the leading '/' that ROS 1 bags often carry ("/ground").
@@ -60,32 +54,24 @@ std::string tf_frame(std::string id) {
   return first == std::string::npos ? std::string() : id.substr(first);
 }
 
-MessageHeader header_of(const std_msgs::Header& h, const ros::Time& record_time) {
+// The bag's record time, for a message whose header stamp is zero.
+MessageHeader record_time_of(const rosbag::MessageInstance& m) {
   MessageHeader out;
-  out.frame_id = h.frame_id;
-  const ros::Time& t = h.stamp.isZero() ? record_time : h.stamp;
-  out.sec = t.sec;
-  out.nsec = t.nsec;
+  out.sec = m.getTime().sec;
+  out.nsec = m.getTime().nsec;
   return out;
 }
 
-void copy(const sensor_msgs::PointCloud2& m, CloudMessage& out) {
-  out.width = m.width;
-  out.height = m.height;
-  out.big_endian = m.is_bigendian != 0;
-  out.point_step = m.point_step;
-  out.row_step = m.row_step;
-  for (const auto& f : m.fields) out.fields.push_back({f.name, f.offset, f.datatype, f.count});
-  out.data = m.data;
-}
-
-void copy(const sensor_msgs::Image& m, ImageMessage& out) {
-  out.width = m.width;
-  out.height = m.height;
-  out.encoding = m.encoding;
-  out.big_endian = m.is_bigendian != 0;
-  out.step = m.step;
-  out.data = m.data;
+geometry_msgs::TransformStamped to_ros(const TransformMessage& t) {
+  geometry_msgs::TransformStamped out;
+  out.header.frame_id = t.header.frame_id;
+  out.header.stamp = ros::Time(t.header.sec, t.header.nsec);
+  out.child_frame_id = t.child_frame_id;
+  auto& p = out.transform.translation;
+  auto& q = out.transform.rotation;
+  p.x = t.translation[0], p.y = t.translation[1], p.z = t.translation[2];
+  q.x = t.rotation[0], q.y = t.rotation[1], q.z = t.rotation[2], q.w = t.rotation[3];
+  return out;
 }
 
 }  // namespace
@@ -106,16 +92,23 @@ struct RosBagFile::Impl {
     const double span = all.size() == 0 ? 0.0 : (all.getEndTime() - all.getBeginTime()).toSec();
     tf = std::make_unique<tf2::BufferCore>(ros::Duration(std::min(span + 10.0, 1e9)));
     rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
+    std::vector<std::uint8_t> bytes;
     for (const rosbag::MessageInstance& m : view) {
       // tf/tfMessage (older bags) has the same definition and MD5 as tf2_msgs/TFMessage.
-      bool lengths_ok = true;
-      const auto msg = decode<tf2_msgs::TFMessage>(m, SerializedType::tf_message, lengths_ok);
-      if (!lengths_ok) fail("a message on " + m.getTopic() + " claims more bytes than it holds");
-      if (!msg) continue;
+      if (!bytes_of<tf2_msgs::TFMessage>(m, bytes)) continue;
+      std::vector<TransformMessage> transforms;
+      bool fit = false;
+      try {
+        fit = tf_from_serialized(bytes.data(), bytes.size(), transforms);
+      } catch (const Error& e) {
+        fail(e.what());  // ROS's words: the bytes end before the message
+      }
+      if (!fit) fail("a message on " + m.getTopic() + " claims more bytes than it holds");
       const bool is_static = m.getTopic() == "/tf_static";
-      for (const auto& t : msg->transforms) {
-        (void)tf->setTransform(t, "bag", is_static);
-        if (!is_static) tf_times.push_back(t.header.stamp);
+      for (const auto& t : transforms) {
+        const geometry_msgs::TransformStamped stamped = to_ros(t);
+        (void)tf->setTransform(stamped, "bag", is_static);
+        if (!is_static) tf_times.push_back(stamped.header.stamp);
       }
     }
     std::sort(tf_times.begin(), tf_times.end());
@@ -184,6 +177,7 @@ void RosBagFile::for_each(const std::string& topic, std::uint64_t max_bytes,
   } catch (const std::exception& e) {
     impl_->fail(e.what());
   }
+  std::vector<std::uint8_t> bytes;
   for (;;) {
     RawMessage out;
     // Only the bag's own work is in the try: an exception of `visit` is the caller's.
@@ -197,23 +191,19 @@ void RosBagFile::for_each(const std::string& topic, std::uint64_t max_bytes,
       if (out.too_big) {
         // Not decoded: refused by the caller.
       } else if (out.type == "sensor_msgs/PointCloud2") {
-        if (const auto msg = decode<sensor_msgs::PointCloud2>(m, SerializedType::point_cloud2, out.lengths_fit)) {
-          out.kind = RawMessage::Kind::cloud;
-          out.cloud.header = header_of(msg->header, m.getTime());
-          copy(*msg, out.cloud);
+        if (bytes_of<sensor_msgs::PointCloud2>(m, bytes)) {
+          out.lengths_fit = cloud_from_serialized(bytes.data(), bytes.size(), record_time_of(m), out.cloud);
+          if (out.lengths_fit) out.kind = RawMessage::Kind::cloud;
         }
       } else if (out.type == "sensor_msgs/Image") {
-        if (const auto msg = decode<sensor_msgs::Image>(m, SerializedType::image, out.lengths_fit)) {
-          out.kind = RawMessage::Kind::image;
-          out.image.header = header_of(msg->header, m.getTime());
-          copy(*msg, out.image);
+        if (bytes_of<sensor_msgs::Image>(m, bytes)) {
+          out.lengths_fit = image_from_serialized(bytes.data(), bytes.size(), record_time_of(m), out.image);
+          if (out.lengths_fit) out.kind = RawMessage::Kind::image;
         }
       } else if (out.type == "sensor_msgs/CompressedImage") {
-        if (const auto msg = decode<sensor_msgs::CompressedImage>(m, SerializedType::compressed_image, out.lengths_fit)) {
-          out.kind = RawMessage::Kind::compressed;
-          out.compressed.header = header_of(msg->header, m.getTime());
-          out.compressed.format = msg->format;
-          out.compressed.data = msg->data;
+        if (bytes_of<sensor_msgs::CompressedImage>(m, bytes)) {
+          out.lengths_fit = compressed_from_serialized(bytes.data(), bytes.size(), record_time_of(m), out.compressed);
+          if (out.lengths_fit) out.kind = RawMessage::Kind::compressed;
         }
       }
     } catch (const std::exception& e) {
@@ -232,16 +222,11 @@ std::vector<CameraInfoMessage> RosBagFile::camera_infos(const std::string& topic
   std::vector<CameraInfoMessage> out;
   try {
     rosbag::View view(impl_->bag, rosbag::TopicQuery(topic));
+    std::vector<std::uint8_t> bytes;
     for (const rosbag::MessageInstance& m : view) {
-      bool lengths_ok = true;
-      const auto msg = m.size() > (1u << 20) ? nullptr : decode<sensor_msgs::CameraInfo>(m, SerializedType::camera_info, lengths_ok);
-      if (!msg) continue;
+      if (m.size() > (1u << 20) || !bytes_of<sensor_msgs::CameraInfo>(m, bytes)) continue;
       CameraInfoMessage info;
-      info.header = header_of(msg->header, m.getTime());
-      info.width = msg->width;
-      info.height = msg->height;
-      std::copy(msg->K.begin(), msg->K.end(), info.K);
-      out.push_back(std::move(info));
+      if (camera_info_from_serialized(bytes.data(), bytes.size(), record_time_of(m), info)) out.push_back(std::move(info));
     }
   } catch (const std::exception& e) {
     impl_->fail(e.what());

@@ -59,8 +59,8 @@ if(CBOSTM_FUZZ)
     file(GLOB bag_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/bag/*.cpp)
     list(FILTER bag_sources EXCLUDE REGEX "ros_bag_unavailable\\.cpp$")
     add_library(cbostm_bag_fuzz STATIC ${bag_sources})
-    set_source_files_properties(${PROJECT_SOURCE_DIR}/src/bag/ros_bag_file.cpp TARGET_DIRECTORY cbostm_bag_fuzz
-                                PROPERTIES COMPILE_OPTIONS "-std=c++17")
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/src/bag/ros_bag_file.cpp ${PROJECT_SOURCE_DIR}/src/bag/serialized_messages.cpp
+                                TARGET_DIRECTORY cbostm_bag_fuzz PROPERTIES COMPILE_OPTIONS "-std=c++17")
     target_compile_options(cbostm_bag_fuzz PRIVATE -fsanitize=fuzzer-no-link)
     target_link_libraries(cbostm_bag_fuzz PUBLIC cbostm_readers_fuzz cbostm_ros_bag)
     cbostm_target_options(cbostm_bag_fuzz)
