@@ -2,7 +2,8 @@
 # Builds the libFuzzer targets (clang, ASan + UBSan) into build-fuzz/ and runs each in turn, one
 # process at a time, for a bounded number of executions or seconds (whichever comes first).
 #
-#   tools/fuzz.sh [TARGET...]   targets: pcd ply png tiff pgm site template predictions bag (default: all; bag needs ROS)
+#   tools/fuzz.sh [TARGET...]   targets: pcd ply png tiff pgm site template predictions bag bag_messages
+#                               (default: all; the bag ones need ROS)
 #   FUZZ_RUNS=10000000 FUZZ_SECONDS=3600 tools/fuzz.sh pcd
 #
 # New inputs go to build-fuzz/corpus/<target> (never into the tree); crashes to
@@ -14,7 +15,7 @@ build="${CBOSTM_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 runs="${FUZZ_RUNS:-1000000}"
 seconds="${FUZZ_SECONDS:-600}"
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(pcd ply png tiff pgm site template predictions bag)
+[ ${#targets[@]} -eq 0 ] && targets=(pcd ply png tiff pgm site template predictions bag bag_messages)
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="${CXX:-clang++-14}" \
   -DCBOSTM_FUZZ=ON -DCBOSTM_BUILD_BENCHMARKS=OFF >/dev/null
@@ -31,7 +32,8 @@ for t in "${targets[@]}"; do
   # -rss_limit_mb: a reader must stay far below it on any input of up to -max_len bytes. A bag's
   # header record alone is 4 KB and each message definition is stored twice: its seeds are larger.
   max_len=16384
-  [ "$t" = bag ] && max_len=65536
+  # bag_messages's seeds are one message each (or a whole bag for the framing check).
+  [ "$t" = bag ] || [ "$t" = bag_messages ] && max_len=65536
   "$build/tests/fuzz/fuzz_$t" -runs="$runs" -max_total_time="$seconds" -max_len="$max_len" -rss_limit_mb=1024 \
     -timeout=10 -print_final_stats=1 -artifact_prefix="$build/artifacts/$t/" \
     "$build/corpus/$t" "$root/tests/fuzz/corpus/$t" "$root/tests/fuzz/regressions/$t"

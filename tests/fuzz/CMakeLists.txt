@@ -6,16 +6,24 @@
 # instrumentation (tools/fuzz.sh builds and runs them): fuzz_pcd, fuzz_ply and the depth image
 # targets fuzz_png, fuzz_tiff, fuzz_pgm over the frame reader sources (libpng and libtiff are the
 # system's, not instrumented), fuzz_site, fuzz_template and fuzz_predictions over those readers' sources, and
-# with ROS (CBOSTM_WITH_ROS) fuzz_bag over the bag component's sources.
+# with ROS (CBOSTM_WITH_ROS) fuzz_bag over the bag component's sources (a rosbag::Bag per input) and
+# fuzz_bag_messages over the same sources in memory (the framing check, the length checks and
+# the message decoders; no rosbag_storage, thousands of inputs a second).
 set(CBOSTM_FUZZ_FRAME_TARGETS pcd ply png tiff pgm)
 set(CBOSTM_FUZZ_FILE_TARGETS site template predictions)
 set(CBOSTM_FUZZ_TARGETS ${CBOSTM_FUZZ_FRAME_TARGETS} ${CBOSTM_FUZZ_FILE_TARGETS})
 if(CBOSTM_WITH_ROS)
-  list(APPEND CBOSTM_FUZZ_TARGETS bag)
+  list(APPEND CBOSTM_FUZZ_TARGETS bag bag_messages)
 endif()
 
 add_executable(replay_corpus replay_corpus.cpp fuzz_input.cpp fuzz_file_input.cpp fuzz_bag_input.cpp)
 target_link_libraries(replay_corpus PRIVATE cbostm::cbostm)
+if(CBOSTM_WITH_ROS)
+  # The bag component's own headers (src/bag): the record check and serialized_messages.hpp.
+  target_sources(replay_corpus PRIVATE fuzz_bag_messages_input.cpp)
+  target_include_directories(replay_corpus PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(replay_corpus PRIVATE CBOSTM_FUZZ_BAG_MESSAGES=1)
+endif()
 cbostm_target_options(replay_corpus)
 set(replay_dirs)
 foreach(t ${CBOSTM_FUZZ_TARGETS})
@@ -70,6 +78,11 @@ if(CBOSTM_FUZZ)
       add_executable(fuzz_bag fuzz_reader.cpp fuzz_input.cpp fuzz_bag_input.cpp)
       target_compile_definitions(fuzz_bag PRIVATE CBOSTM_FUZZ_FORMAT="bag" CBOSTM_FUZZ_FRAME=0 CBOSTM_FUZZ_BAG=1)
       target_link_libraries(fuzz_bag PRIVATE cbostm_bag_fuzz)
+    elseif(t STREQUAL "bag_messages")
+      add_executable(fuzz_bag_messages fuzz_reader.cpp fuzz_input.cpp fuzz_bag_messages_input.cpp)
+      target_compile_definitions(fuzz_bag_messages PRIVATE CBOSTM_FUZZ_FORMAT="bag_messages" CBOSTM_FUZZ_FRAME=0
+                                                           CBOSTM_FUZZ_BAG_MESSAGES=1)
+      target_link_libraries(fuzz_bag_messages PRIVATE cbostm_bag_fuzz)
     elseif(t IN_LIST CBOSTM_FUZZ_FRAME_TARGETS)
       add_executable(fuzz_${t} fuzz_reader.cpp fuzz_input.cpp)
       target_compile_definitions(fuzz_${t} PRIVATE CBOSTM_FUZZ_FORMAT="${t}" CBOSTM_FUZZ_FRAME=1)

@@ -4,6 +4,7 @@
 #include <cbostm/core/frame.hpp>
 #include <cbostm/io/frame_io.hpp>
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -30,6 +31,15 @@ void read_file_input(std::string_view bytes, const std::string& format);
 // files): every message of every PointCloud2 and Image topic. Returns normally for frames,
 // refusals or a cbostm::Error; any other exception is thrown on.
 void read_bag_input(std::string_view bytes);
+
+// fuzz_bag_messages's first byte, modulo kBagMessageReaders: which of cbostm's own bag readers
+// gets the rest (a whole bag for `records`, one serialized message for the others).
+enum class BagMessageReader : std::uint8_t { records, point_cloud2, image, compressed_image, camera_info, tf_message };
+inline constexpr std::uint8_t kBagMessageReaders = 6;
+
+// The bytes after the first through that reader, in memory (built with ROS only). Returns normally
+// for a result or a cbostm::Error; any other exception is thrown on; a bad frame aborts.
+void read_bag_message_input(std::string_view bytes);
 
 [[nodiscard]] inline bool is_depth_format(const std::string& format) {
   return format == "png" || format == "tiff" || format == "pgm";

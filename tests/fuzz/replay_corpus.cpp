@@ -1,5 +1,5 @@
 // Replays corpus files through the readers: replay_corpus FORMAT DIR [DIR...] [FORMAT DIR...],
-// FORMAT one of pcd ply png tiff pgm site template predictions bag.
+// FORMAT one of pcd ply png tiff pgm site template predictions bag bag_messages (this one with ROS only).
 // Every file must give a frame or a cbostm::Error; a crash or any other exception fails the run.
 // Prints each file's name before reading it, so a crash names the file that caused it.
 #include "fuzz_input.hpp"
@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
   std::size_t total = 0;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
-    if (cbostm::fuzz::is_frame_format(arg) || arg == "site" || arg == "template" || arg == "predictions" || arg == "bag") {
+    if (cbostm::fuzz::is_frame_format(arg) || arg == "site" || arg == "template" || arg == "predictions" || arg == "bag" ||
+        arg == "bag_messages") {
       format = arg;
       continue;
     }
@@ -42,6 +43,13 @@ int main(int argc, char** argv) {
       try {
         if (format == "bag") {
           cbostm::fuzz::read_bag_input(bytes);
+        } else if (format == "bag_messages") {
+#if CBOSTM_FUZZ_BAG_MESSAGES
+          cbostm::fuzz::read_bag_message_input(bytes);
+#else
+          std::fprintf(stderr, "bag_messages: built without ROS\n");
+          return 2;
+#endif
         } else if (cbostm::fuzz::is_frame_format(format)) {
           cbostm::fuzz::read_frame_input(bytes, format);
         } else {
