@@ -85,11 +85,15 @@ Frame cloud_to_frame(const CloudMessage& cloud, const std::string& name, const R
   Frame frame;
   frame.source = name;
   frame.stamp = cloud.header.stamp();
-  frame.width = cloud.height > 1 ? cloud.width : static_cast<std::uint32_t>(*points);
-  frame.height = cloud.height > 1 ? cloud.height : 1;
+  // A cloud without points (width or height 0) is an empty frame, 0 x 1, and its rows are not
+  // walked: 0 x 2,000,000,000 passed every check above and walked 2e9 empty rows (fuzz_bag_messages).
+  const bool organised = cloud.height > 1 && *points > 0;
+  frame.width = organised ? cloud.width : static_cast<std::uint32_t>(*points);
+  frame.height = organised ? cloud.height : 1;
   frame.points.reserve(*points);
   const bool swap = cloud.big_endian != (std::endian::native == std::endian::big);
-  for (std::uint32_t r = 0; r < cloud.height; ++r) {
+  const std::uint32_t rows = *points > 0 ? cloud.height : 0;
+  for (std::uint32_t r = 0; r < rows; ++r) {
     const std::uint8_t* row = cloud.data.data() + std::uint64_t{r} * cloud.row_step;
     for (std::uint32_t c = 0; c < cloud.width; ++c) {
       const std::uint8_t* p = row + std::uint64_t{c} * cloud.point_step;

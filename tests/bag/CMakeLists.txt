@@ -3,7 +3,7 @@
 # library says so.
 if(CBOSTM_WITH_ROS)
   cbostm_add_test(test_bag bag_writer.cpp bag_test_util.cpp test_bag_read.cpp test_bag_external.cpp test_bag_cli.cpp
-                  test_bag_record_check.cpp)
+                  test_bag_record_check.cpp test_cloud_to_frame.cpp)
   add_dependencies(test_bag cboscan)
   set_source_files_properties(bag_writer.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
   target_link_libraries(test_bag PRIVATE cbostm_ros_bag GTest::gmock)
