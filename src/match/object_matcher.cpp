@@ -107,12 +107,12 @@ Classification ObjectMatcher::classify(const HalfCellOccupancy& half, const Half
   v.expected = expected_.count();
   if (v.expected > 0) {
     const auto share = [&](const Signature& s) { return static_cast<double>(s.count()) / static_cast<double>(v.expected); };
-    const Signature seen = (occupied | v.sight.visible) & expected_;
+    const Signature seen_cells = (occupied | v.sight.visible) & expected_;
     // Hidden by something between the sensor and the area, or returning nothing where every state
     // returned: not by the area's own contents (a moved box hides the floor behind it).
     const Signature hidden = ((v.sight.blocked_from_outside | v.sight.no_return) & expected_).subtract(occupied);
     const Signature occluded = (v.sight.blocked_from_outside & expected_).subtract(occupied);
-    v.seen_share = share(seen);
+    v.seen_share = share(seen_cells);
     v.hidden_share = share(hidden);
     v.out_of_view_share = std::max(0.0, 1.0 - v.seen_share - v.hidden_share);
     const Blocker b = blocker_in_front(sight, occluded);

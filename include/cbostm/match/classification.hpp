@@ -17,7 +17,7 @@ struct AreaVisibility {
   std::size_t expected = 0;   // cells every template saw (or nearly every: 90 %)
   double seen_share = 0.0;    // of those, the share this frame saw too: the confidence of the match
   double hidden_share = 0.0;  // the share hidden: something in front, or no return where the templates had one
-  double out_of_view_share = 0.0;  // the share outside the image
+  double out_of_view_share = 0.0;  // the rest: outside the image, or behind the area's own contents
   // [m] optical depth of what stands in front of the hidden cells (median), and how far in front of
   // them; NaN where none was in front (the pixels returned nothing).
   double blocker_depth = std::numeric_limits<double>::quiet_NaN();
