@@ -86,13 +86,14 @@ Classification ObjectMatcher::classify(const HalfCellOccupancy& half, const Half
   // The sight at zero shift stands for every placement, as a template's does among the templates:
   // half a cell moves it little, and reading it once costs an eighth of reading it nine times.
   const CellSight seen = cell_sight(sight, Eigen::Vector3i::Zero());
+  const AreaOccupancy zero = shifted_occupancy(half, Eigen::Vector3i::Zero());
   std::vector<ShiftedSignature> candidates;
   for (const Eigen::Vector3i& s : shifts) {
-    ShiftedSignature c{s, signature_from_counts(shifted_occupancy(half, s).counts, object_.min_points), {}};
+    const AreaOccupancy shifted = s.isZero() ? AreaOccupancy{} : shifted_occupancy(half, s);
+    ShiftedSignature c{s, signature_from_counts((s.isZero() ? zero : shifted).counts, object_.min_points), {}};
     if (by_sight_) c.known = detail::known_cells(c.signature, seen);
     candidates.push_back(std::move(c));
   }
-  const AreaOccupancy zero = shifted_occupancy(half, Eigen::Vector3i::Zero());
   Classification c = detail::classify_shifted_as(candidates, zero.points_in_area, object_, templates_,
                                                  by_sight_ ? thresholds_ : plain_thresholds_,
                                                  weights_.empty() ? nullptr : &weights_,

@@ -11,6 +11,7 @@
 #include <cbostm/match/site.hpp>
 #include <cbostm/match/template_store.hpp>
 
+#include "error_of.hpp"
 #include "temp_dir.hpp"
 #include "test_frames.hpp"
 
@@ -304,12 +305,7 @@ std::string slurp(const std::filesystem::path& p) {
 }
 
 std::string read_error(const std::filesystem::path& p) {
-  try {
-    (void)cbostm::read_template_file(p);
-  } catch (const cbostm::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return cbostm::test::error_of([&] { (void)cbostm::read_template_file(p); });
 }
 
 TEST_F(ObstructionOutsideTheArea, SightIsStoredVersionedAndChecked) {
