@@ -6,10 +6,12 @@
 #   inspect  the one-frame API: frame + sensor pose in, every object's answer out
 #   map      anomaly rules, semantic map, patrol loop                         SQLite private
 #   eval     metrics, reports, the evaluation protocol
-#   synth    the simulator                                                    zlib private
+#   viz      pictures: depth images on a fixed colour scale, with their key  cairo private
+#   synth    the simulator
 #   peers    ESF + nearest neighbour, PointNet                                PCL features, libtorch private
 #   bag      frames and their TF out of ROS 1 bags              rosbag_storage, tf2 private (optional)
-# Dependencies point one way: core <- io <- match <- pose <- inspect <- map, eval <- peers; io <- bag.
+# Dependencies point one way: core <- io <- match <- pose <- inspect <- map, eval <- peers; io <- bag;
+# core <- viz <- synth.
 # cbostm::cbostm is all of them. Public headers need Eigen and the standard library only.
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/include/cbostm/version.hpp @ONLY)
 
@@ -44,6 +46,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(viz)
 add_subdirectory(match)
 add_subdirectory(pose)
 add_subdirectory(inspect)

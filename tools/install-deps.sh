@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libpcl-dev libyaml-cpp-dev libcli11-dev libfmt-dev libsqlite3-dev zlib1g-dev
   libpng-dev libtiff-dev  # depth images (docs/file-formats.md)
   libgtest-dev libgmock-dev libbenchmark-dev
+  libcairo2-dev fonts-dejavu-core  # pictures (src/viz): PNG and SVG with text, one drawing path
   liboctomap-dev  # the free-space peer of pipeline_bench (BM_octomap_insert_frame); optional in CMake
   python3 python3-yaml  # the 100-hour run's scripts (tests/map/long_run, docs/patrol.md)
   # ROS 1 (Debian's own packaging): rosbag reading and TF (src/bag), the node, rosmaster and `rosbag play`.

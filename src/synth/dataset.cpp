@@ -4,7 +4,7 @@
 #include <cbostm/core/error.hpp>
 #include <cbostm/io/frame_io.hpp>
 #include <cbostm/core/rotation.hpp>
-#include <cbostm/synth/preview.hpp>
+#include <cbostm/viz/depth_picture.hpp>
 #include <cbostm/synth/reference_models.hpp>
 
 #include "dataset_io.hpp"
@@ -115,6 +115,11 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
   for (const Split split : {Split::train, Split::test}) {
     const char* split_name = split == Split::train ? "train" : "test";
     const int count = split == Split::train ? o.train : o.test;
+    std::size_t frames = 0;
+    for (const ObjectSetup& object : world.objects)
+      for (const std::string& label : object.labels)
+        if (split != Split::train || label != "obstructed") frames += static_cast<std::size_t>(count);
+    o.progress.begin_phase(split_name, frames);
     for (const ObjectSetup& object : world.objects) {
       for (const std::string& label : object.labels) {
         if (split == Split::train && label == "obstructed") continue;  // inferred by elimination
@@ -134,15 +139,22 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
           req.person_probability = o.person_probability;
           req.clutter_probability = o.clutter_probability;
           req.occluders = o.occluders;
-          detail::write_frame(dir, fmt::format("{}_{:06d}", req.robot, counter), render_object_frame(world, req));
+          const std::string name = fmt::format("{}_{:06d}", req.robot, counter);
+          detail::write_frame(dir, name, render_object_frame(world, req));
           ++(split == Split::train ? summary.train_frames : summary.test_frames);
+          o.progress.done(fmt::format("{}/{}/{}/{}.pcd", split_name, object.id, label, name));
         }
       }
     }
+    o.progress.end_phase();
   }
 
   if (o.preview) {
     // One clean view per state (and per occluder), from r1 at the planned stop.
+    std::size_t pictures = 0;
+    for (const ObjectSetup& object : world.objects)
+      for (const std::string& label : object.labels) pictures += label == "obstructed" ? 4 : 1;
+    o.progress.begin_phase("preview", pictures);
     for (const ObjectSetup& object : world.objects) {
       for (const std::string& label : object.labels) {
         const bool obstructed = label == "obstructed";
@@ -170,12 +182,15 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
             state.W_T_O = door_leaf_pose(object.W_T_F, state.angle_deg, DoorGeometry{.hinge_left = object.hinge_left});
             req.state = state;
           }
-          write_depth_png(o.out / "preview" / (name + ".png"), render_object_frame(world, req).frame, -1.0);
+          viz::write_depth_picture(o.out / "preview" / (name + ".png"), render_object_frame(world, req).frame,
+                              {.scale = o.preview_scale, .caption = name});
           ++summary.previews;
+          o.progress.done(fmt::format("preview/{}.png", name));
           if (!obstructed) break;
         }
       }
     }
+    o.progress.end_phase();
   }
 
   std::string info = fmt::format(

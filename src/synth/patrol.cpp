@@ -62,6 +62,11 @@ PatrolSummary write_patrol(const PatrolOptions& o) {
   // (docs/patrol.md). So every other template takes a state from the whole range, the others the
   // nominal set-up (which also keeps every set-up, e.g. one sash wide open, covered). No passers-by.
   std::size_t counter = 0;
+  std::size_t template_total = 0;
+  for (const ObjectSetup& object : world.objects)
+    for (const std::string& label : object.labels)
+      if (label != "obstructed") template_total += static_cast<std::size_t>(std::max(o.train, 0));
+  o.progress.begin_phase("templates", template_total);
   for (const ObjectSetup& object : world.objects) {
     for (const std::string& label : object.labels) {
       if (label == "obstructed") continue;
@@ -79,12 +84,14 @@ PatrolSummary write_patrol(const PatrolOptions& o) {
         req.stamp = o.start_stamp - 3600.0 + 2.0 * static_cast<double>(counter);  // the hour before the patrol
         req.sensor = o.sensor;
         req.clutter_probability = o.clutter_probability;
-        detail::write_frame(o.out / "templates-train" / object.id / label, fmt::format("{}_{:06d}", req.robot, counter),
-                            render_object_frame(world, req));
+        const std::string name = fmt::format("{}_{:06d}", req.robot, counter);
+        detail::write_frame(o.out / "templates-train" / object.id / label, name, render_object_frame(world, req));
         ++summary.template_frames;
+        o.progress.done(fmt::format("templates-train/{}/{}/{}.pcd", object.id, label, name));
       }
     }
   }
+  o.progress.end_phase();
 
   // State timelines: a Poisson process of changes per object, each to another label.
   const double t0 = o.start_stamp;
@@ -129,6 +136,7 @@ PatrolSummary write_patrol(const PatrolOptions& o) {
   }
   std::sort(visits.begin(), visits.end(), [](const Visit& a, const Visit& b) { return a.time < b.time; });
 
+  o.progress.begin_phase("stream", visits.size());
   for (const Visit& v : visits) {
     const ObjectSetup& object = world.objects[v.object];
     FrameRequest req;
@@ -145,9 +153,12 @@ PatrolSummary write_patrol(const PatrolOptions& o) {
     req.person_probability = o.person_probability;
     req.clutter_probability = o.clutter_probability;
     req.occluders = o.occluders;
-    detail::write_frame(o.out / "stream" / req.robot, fmt::format("{:.3f}", v.time), render_object_frame(world, req));
+    const std::string name = fmt::format("{:.3f}", v.time);
+    detail::write_frame(o.out / "stream" / req.robot, name, render_object_frame(world, req));
     ++summary.stream_frames;
+    o.progress.done(fmt::format("stream/{}/{}.pcd", req.robot, name));
   }
+  o.progress.end_phase();
 
   std::string y = fmt::format(
       "# State changes injected into the patrol stream (times in seconds since the epoch).\n"

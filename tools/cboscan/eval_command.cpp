@@ -20,6 +20,7 @@ struct EvalOptions {
   std::string out;
   bool json = false;
   bool sensor_truth = false;
+  bool quiet = false;
   unsigned jobs = 0;
 };
 
@@ -31,9 +32,7 @@ void run(const EvalOptions& o) {
   options.jobs = o.jobs;
   options.recorded_at = utc_now_iso8601();
   std::optional<ProgressBar> bar;
-  options.progress.begin = [&](std::string_view phase, std::size_t total) { bar.emplace(total, std::string(phase)); };
-  options.progress.item = [&](std::string_view item) { bar->tick(std::string(item)); };
-  options.progress.end = [&] { bar->finish(); };
+  options.progress = progress_bars(bar, o.quiet);
   const cbostm::Evaluation ev = cbostm::evaluate_dataset(dataset, options);
   if (!o.json)
     for (const auto& line : ev.scoring) fmt::print("{}\n", line);
@@ -65,6 +64,7 @@ void add_eval_command(CLI::App& app) {
                 "VIEWPOINT, to measure the estimator without the localisation error (the voxels still use the "
                 "VIEWPOINT; a label taken from a hinge angle follows the pose)");
   cmd->add_option("--jobs", opts->jobs, "Worker threads (default: all cores)");
+  cmd->add_flag("--quiet", opts->quiet, "No progress on stderr");
   cmd->callback([opts] { run(*opts); });
 }
 

@@ -1,6 +1,7 @@
 // cboscan record: store labelled templates of one object.
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 #include <cbostm/match/classifier.hpp>
 #include <cbostm/core/error.hpp>
@@ -30,6 +31,7 @@ struct RecordOptions {
   std::vector<double> reference_pose;
   SensorPoseOptions pose;
   DepthImageOptions depth;
+  bool quiet = false;
 };
 
 void run(const RecordOptions& o) {
@@ -50,7 +52,10 @@ void run(const RecordOptions& o) {
                                           {o.reference_pose[3], o.reference_pose[4], o.reference_pose[5]})
       : model && !model->W_T_S.isApprox(Eigen::Isometry3d::Identity()) ? model->W_T_S
                                                                        : object.area.W_T_A();
-  for (const auto& path : expand_frame_paths(o.files)) {
+  const auto paths = expand_frame_paths(o.files);
+  std::optional<ProgressBar> bar;
+  if (paths.size() > 1) bar.emplace(paths.size(), "reading", o.quiet);
+  for (const auto& path : paths) {
     const cbostm::Frame frame = o.depth.read(path, site, o.pose.robot);
     const Eigen::Isometry3d W_T_S = o.pose.W_T_S(site, frame);
     recorded.push_back(cbostm::record_template(frame, W_T_S, object, o.label, o.pose.robot, now));
@@ -63,7 +68,9 @@ void run(const RecordOptions& o) {
     if (recorded.back().points < object.min_area_points)
       fmt::print(stderr, "cboscan: warning: {}: only {} points in the area of {} (min_area_points {})\n",
                  path.string(), recorded.back().points, object.id, object.min_area_points);
+    if (bar) bar->tick(path.string());
   }
+  bar.reset();  // ends the bar's line before the templates are listed
   // All of this run's files are stored, or none (docs/templates.md#batches).
   cbostm::TemplateBatch batch(store.dir());
   for (const auto& note : batch.recovered()) fmt::print(stderr, "cboscan: record: {}\n", note);
@@ -123,6 +130,7 @@ void add_record_command(CLI::App& app) {
                   "For a hinged object: the closed leaf")
       ->delimiter(',')
       ->expected(6);
+  cmd->add_flag("--quiet", opts->quiet, "No progress on stderr");
   opts->pose.add_to(*cmd);
   opts->depth.add_to(*cmd);
   cmd->callback([opts] { run(*opts); });

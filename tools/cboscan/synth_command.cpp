@@ -1,6 +1,7 @@
 // cboscan synth: a simulated patrol depth camera (Orbbec Astra) that writes labelled datasets,
 // preview depth images and patrol streams (docs/simulator.md).
 #include "commands.hpp"
+#include "progress.hpp"
 
 #include <cbostm/core/error.hpp>
 #include <cbostm/synth/dataset.hpp>
@@ -23,6 +24,7 @@ struct SynthOptions {
   int robots = 3;
   bool preview = false;
   bool force = false;
+  bool quiet = false;
   bool patrol = false;
   double hours = 1.0;
   double visit_seconds = 60.0;
@@ -96,6 +98,8 @@ void run(const SynthOptions& o) {
     p.clutter_probability = o.clutter_probability;
     p.areas = cbostm::synth::area_style_from_string(o.areas);
     p.occluders = occluders_from(o);
+    std::optional<ProgressBar> bar;
+    p.progress = progress_bars(bar, o.quiet);
     const auto s = cbostm::synth::write_patrol(p);
     fmt::print("synth: {}: patrol of {} h, {} stream frames, {} template frames, {} state changes, seed {}, {:.1f} s\n",
                o.out, o.hours, s.stream_frames, s.template_frames, s.changes, o.seed, seconds());
@@ -115,6 +119,8 @@ void run(const SynthOptions& o) {
   d.clutter_probability = o.clutter_probability;
   d.areas = cbostm::synth::area_style_from_string(o.areas);
   d.occluders = occluders_from(o);
+  std::optional<ProgressBar> bar;
+  d.progress = progress_bars(bar, o.quiet);
   const auto s = cbostm::synth::write_dataset(d);
   fmt::print("synth: {}: {} objects, {} robots, {} train + {} test frames{}, seed {}, {:.1f} s\n", o.out, s.objects,
              s.robots, s.train_frames, s.test_frames, s.previews ? fmt::format(", {} previews", s.previews) : "",
@@ -136,6 +142,7 @@ void add_synth_command(CLI::App& app) {
       ->check(CLI::Range(1, 99));
   cmd->add_flag("--preview", o->preview, "Also write DIR/preview/<object>_<label>.png depth images");
   cmd->add_flag("--force", o->force, "Write into a non-empty directory");
+  cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
   cmd->add_flag("--patrol", o->patrol, "Write a time-ordered patrol stream instead (DIR/stream/, DIR/templates-train/)");
   cmd->add_option("--hours", o->hours, "Patrol: length of the stream in hours")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   cmd->add_option("--visit-seconds", o->visit_seconds, "Patrol: seconds between a robot's inspections")

@@ -2,6 +2,7 @@
 // The evaluation protocol of `cboscan eval` (docs/metrics.md): templates recorded from a dataset's
 // train/ split (or given), every frame of test/ inspected for the object its folder names, the
 // predictions and pose errors scored per model as in chapter 5 of the seed.
+#include <cbostm/core/progress.hpp>
 #include <cbostm/eval/metrics.hpp>
 #include <cbostm/eval/pose_metrics.hpp>
 #include <cbostm/eval/report.hpp>
@@ -17,13 +18,8 @@
 
 namespace cbostm {
 
-// How far a long evaluation got, for a progress bar; each callback may be empty. `item` is called
-// by one thread at a time.
-struct EvaluationProgress {
-  std::function<void(std::string_view phase, std::size_t total)> begin;
-  std::function<void(std::string_view item)> item;
-  std::function<void()> end;
-};
+// How far a long evaluation got (core/progress.hpp).
+using EvaluationProgress = Progress;
 
 struct EvaluationOptions {
   std::optional<std::filesystem::path> templates;  // a template store to use instead of recording from train/

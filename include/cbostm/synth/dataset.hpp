@@ -9,7 +9,9 @@
 //   DIR/preview/<object>_<label>.png            with `preview`: one depth image per state
 // and patrol streams for the semantic map: time-ordered visits of the robots to the objects whose
 // states change at known times.
+#include <cbostm/core/progress.hpp>
 #include <cbostm/synth/sensor_model.hpp>
+#include <cbostm/viz/depth_colour.hpp>
 #include <cbostm/synth/world.hpp>
 
 #include <cstddef>
@@ -28,6 +30,7 @@ struct DatasetOptions {
   std::vector<std::string> scenes = {"door", "window", "extinguisher"};  // models, see standard_world
   int robots = 3;          // frames of each label are spread evenly over r1..rN
   bool preview = false;
+  viz::DepthColourScale preview_scale;  // one colour per depth over the whole dataset (0.5-8 m)
   bool force = false;      // write into a directory that is not empty
   SensorModel sensor;
   PoseNoise noise;
@@ -36,6 +39,7 @@ struct DatasetOptions {
   double start_stamp = 1765540800.0;  // [s since epoch] of the first frame; 2 s between frames
   AreaStyle areas = AreaStyle::standard;  // the areas site.yaml gets (world.hpp)
   OccluderOptions occluders;              // where obstructed frames' occluders stand (occlusion.hpp)
+  Progress progress;                      // phases "train", "test", "preview"; each frame written
 };
 
 struct DatasetSummary {
@@ -67,6 +71,7 @@ struct PatrolOptions {
   double start_stamp = 1765540800.0;
   AreaStyle areas = AreaStyle::standard;
   OccluderOptions occluders;
+  Progress progress;  // phases "templates", "stream"; each frame written
 };
 
 struct PatrolSummary {
