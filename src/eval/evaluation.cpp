@@ -1,5 +1,8 @@
 #include <cbostm/eval/evaluation.hpp>
 
+#include <cbostm/eval/inspection_picture.hpp>
+#include <cbostm/match/closest_templates.hpp>
+
 #include <cbostm/core/error.hpp>
 #include <cbostm/eval/dataset.hpp>
 #include <cbostm/eval/pose_truth.hpp>
@@ -89,15 +92,52 @@ std::vector<Template> record_train_split(const std::filesystem::path& dataset, c
   return templates;
 }
 
+// OUT/misread/NNN_<object>.png for the first frames read wrong (in the predictions' order); the
+// names relative to OUT, one per prediction (empty where none was drawn).
+std::vector<std::string> draw_misread_frames(const std::filesystem::path& out, const Evaluation& ev) {
+  std::vector<std::string> pictures(ev.predictions.size());
+  if (!ev.inspector || !ev.site || ev.dataset.empty()) return pictures;
+  const Site& site = *ev.site;
+  std::size_t drawn = 0;
+  for (std::size_t i = 0; i < ev.predictions.size() && drawn < kMaxMisreadPictures; ++i) {
+    const Prediction& p = ev.predictions[i];
+    if (p.predicted == p.truth) continue;
+    const ObjectMatcher* matcher = ev.inspector->classifier().matcher(p.object);
+    if (!matcher) continue;
+    const DatasetFrame f = load_dataset_frame(ev.dataset / p.file, site);
+    InspectOptions only;
+    only.object = p.object;
+    const FrameInspection r = ev.inspector->inspect(f.frame, f.W_T_S, only);
+    if (r.objects.empty()) continue;
+    const std::string name = fmt::format("misread/{:03d}_{}.png", drawn + 1, p.object);
+    if (drawn == 0) std::filesystem::create_directories(out / "misread");
+    write_inspection_picture(out / name, {.frame = f.frame,
+                                          .W_T_S = f.W_T_S,
+                                          .object = site.object(p.object),
+                                          .inspection = r.objects.front(),
+                                          .closest = closest_templates(*matcher, r.objects.front().match),
+                                          .title = p.file,
+                                          .truth = p.truth,
+                                          .scale = {}});
+    pictures[i] = name;
+    ++drawn;
+  }
+  return pictures;
+}
+
 }  // namespace
 
 Evaluation evaluate_dataset(const std::filesystem::path& dataset, const EvaluationOptions& options) {
-  const Site site = load_site(dataset / "site.yaml");
+  // Shared with the Evaluation, which keeps the inspector that refers to it.
+  const auto site_ptr = std::make_shared<const Site>(load_site(dataset / "site.yaml"));
+  const Site& site = *site_ptr;
   const unsigned jobs = options.jobs ? options.jobs : std::max(1U, std::thread::hardware_concurrency());
   const auto test = list_split(dataset, "test", site);
   if (test.empty()) throw Error(fmt::format("{}: no frames under test/<object>/<label>/", dataset.string()));
 
   Evaluation ev;
+  ev.dataset = dataset;
+  ev.site = site_ptr;
   if (options.templates) {
     TemplateStore store(*options.templates);
     store.refresh(site);
@@ -106,7 +146,8 @@ Evaluation evaluate_dataset(const std::filesystem::path& dataset, const Evaluati
     ev.templates = record_train_split(dataset, site, options, jobs);
     ev.recorded = true;
   }
-  const Inspector inspector(site, ev.templates);
+  ev.inspector = std::make_shared<const Inspector>(site, ev.templates);
+  const Inspector& inspector = *ev.inspector;
   for (const auto& obj : site.objects) {
     const ObjectMatcher* m = inspector.classifier().matcher(obj.id);
     if (!m) continue;
@@ -139,6 +180,9 @@ Evaluation evaluate_dataset(const std::filesystem::path& dataset, const Evaluati
       const ObjectInspection& o = r.objects.front();  // the one object asked for, always classified
       Prediction& p = ev.predictions[i];
       p = {relative_to(test[i].file, dataset), obj.id, obj.model, test[i].label, o.label, o.match.score};
+      p.runner_up = o.match.runner_up;
+      if (!o.match.runner_up.empty()) p.runner_up_score = o.match.runner_up_score;
+      p.threshold = o.match.threshold;
       if (const auto& v = o.match.visibility) {
         p.seen_share = v->seen_share;
         p.hidden_share = v->hidden_share;
@@ -177,7 +221,8 @@ void write_evaluation(const std::filesystem::path& out, const Evaluation& ev, co
   }
   write_predictions_csv(out / "predictions.csv", ev.predictions, ev.poses);
   write_file_atomically(out / "metrics.json", metrics_json(ev.report) + "\n");
-  write_report(out, ev.report, context);
+  ReportDetails details{ev.predictions, draw_misread_frames(out, ev)};
+  write_report(out, ev.report, context, details);
 }
 
 }  // namespace cbostm

@@ -1,5 +1,6 @@
-// report.md: what was evaluated, a summary of all models, then per model its pictures, the
-// confusion matrix and the per-label table, and last every warning.
+// report.md: what was evaluated, a summary of all models, then per model its pictures (confusion
+// heat map, score distribution), the confusion matrix and the per-label table, the frames read
+// wrong with what the classifier saw, and last every warning.
 #include <cbostm/core/error.hpp>
 #include <cbostm/eval/report.hpp>
 
@@ -7,6 +8,10 @@
 #include "eval/metrics_tables.hpp"
 #include "eval/table.hpp"
 
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
 #include <set>
 #include <system_error>
 
@@ -45,9 +50,44 @@ std::string plural(std::size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
+std::string score_text(double v) { return std::isfinite(v) ? fmt::format("{:.3f}", v) : std::string("-"); }
+
+// The frames read wrong: a table, then the picture of each that has one.
+std::string misread_section(const ReportDetails& details) {
+  std::vector<std::size_t> wrong;
+  for (std::size_t i = 0; i < details.predictions.size(); ++i)
+    if (details.predictions[i].predicted != details.predictions[i].truth) wrong.push_back(i);
+  if (details.predictions.empty()) return {};
+  std::string md = "## Frames read wrong\n\n";
+  if (wrong.empty()) return md + "None: every test frame was read right.\n\n";
+  md += plural(wrong.size(), "frame", "frames") + " of " + std::to_string(details.predictions.size()) +
+        ". Margin: the best score less the runner-up's (a small margin is a near miss, a large one a confident "
+        "error).\n\n";
+  eval::Table t;
+  t.header = {"File", "Object", "Truth", "Predicted", "Score", "Runner-up", "Margin", "Picture"};
+  t.right = {false, false, false, false, true, false, true, false};
+  std::string pictures;
+  for (const std::size_t i : wrong) {
+    const Prediction& p = details.predictions[i];
+    const std::string picture = i < details.pictures.size() ? details.pictures[i] : std::string();
+    const double margin = std::isfinite(p.score) && std::isfinite(p.runner_up_score) ? p.score - p.runner_up_score : NAN;
+    t.rows.push_back({code_span(p.file), eval::md_escape(p.object), eval::md_escape(p.truth), eval::md_escape(p.predicted),
+                      score_text(p.score),
+                      p.runner_up.empty() ? "-" : eval::md_escape(p.runner_up) + " " + score_text(p.runner_up_score),
+                      score_text(margin), picture.empty() ? "-" : "[picture](" + picture + ")"});
+    if (!picture.empty())
+      pictures += "![" + eval::md_escape(p.file) + ": " + eval::md_escape(p.truth) + " read as " + eval::md_escape(p.predicted) +
+                  "](" + picture + ")\n\n";
+  }
+  md += t.markdown() + "\n";
+  if (!pictures.empty()) md += "### What the classifier saw\n\nMade by `cboscan show` for each frame above.\n\n" + pictures;
+  return md;
+}
+
 }  // namespace
 
-void write_report(const std::filesystem::path& dir, const MetricsReport& report, const ReportContext& context) {
+void write_report(const std::filesystem::path& dir, const MetricsReport& report, const ReportContext& context,
+                  const ReportDetails& details) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw Error(dir.string() + ": cannot create the report folder: " + ec.message());
@@ -61,6 +101,11 @@ void write_report(const std::filesystem::path& dir, const MetricsReport& report,
     taken.insert(stem);
     stems.push_back(stem);
   }
+
+  std::vector<bool> has_scores;
+  for (const ModelMetrics& m : report.models)
+    has_scores.push_back(std::any_of(details.predictions.begin(), details.predictions.end(),
+                                     [&](const Prediction& p) { return p.model == m.model && std::isfinite(p.score); }));
 
   std::string md = "# " + eval::md_escape(context.title.empty() ? "Evaluation report" : context.title) + "\n\n";
   md += "| | |\n| :--- | :--- |\n";
@@ -88,8 +133,13 @@ void write_report(const std::filesystem::path& dir, const MetricsReport& report,
     md += "## Model " + name + "\n\n";
     md += plural(m.support, "observation", "observations") + ", " + plural(m.labels.size(), "label", "labels") +
           ": accuracy " + eval::percent(m.accuracy) + " %, F1 " + eval::percent(m.f1) + " %.\n\n";
-    md += "![" + name + ": accuracy, precision, recall and F1 per label](" + stems[i] + "_metrics.svg)\n";
     md += "![" + name + ": confusion matrix](" + stems[i] + "_confusion.svg)\n\n";
+    if (has_scores[i]) {
+      md += "![" + name + ": best score per frame against the reject threshold](" + stems[i] + "_scores.svg)\n\n";
+      md += "Each dot is a test frame's best template score, in the row of its true label: green read right, red read "
+            "wrong; the dashed line is the reject threshold in force. Right and wrong reads that overlap in score are "
+            "what no threshold can separate.\n\n";
+    }
 
     md += "### Confusion matrix\n\nRows are the true states, columns the predicted ones; the diagonal (bold) is "
           "correct.\n\n";
@@ -113,6 +163,8 @@ void write_report(const std::filesystem::path& dir, const MetricsReport& report,
     md += escaped(eval::pose_table(report.pose)).markdown() + "\n";
   }
 
+  md += misread_section(details);
+
   md += "## Warnings\n\n";
   if (report.warnings.empty()) {
     md += "None.\n";
@@ -122,8 +174,10 @@ void write_report(const std::filesystem::path& dir, const MetricsReport& report,
 
   if (!report.models.empty()) write_file_atomically(dir / "summary.svg", summary_bar_chart_svg(report));
   for (std::size_t i = 0; i < report.models.size(); ++i) {
-    write_file_atomically(dir / (stems[i] + "_metrics.svg"), metrics_bar_chart_svg(report.models[i]));
     write_file_atomically(dir / (stems[i] + "_confusion.svg"), confusion_heatmap_svg(report.models[i]));
+    if (has_scores[i])
+      write_file_atomically(dir / (stems[i] + "_scores.svg"),
+                            score_distribution_svg(report.models[i].model, report.models[i].labels, details.predictions));
   }
   // Last, so a report.md on disk always finds its pictures.
   write_file_atomically(dir / "report.md", md);

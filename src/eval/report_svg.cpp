@@ -54,20 +54,29 @@ std::string bar_chart(const std::string& title, const std::vector<std::string>& 
     lx += swatch + 6 + eval::text_width(kMetricNames[k], 12) + item_gap;
   }
 
-  // Grid lines and the percent axis.
-  for (int pct = 0; pct <= 100; pct += 20) {
-    const double y = axis_y - plot_h * pct / 100.0;
-    svg.line(left, y, left + plot_w, y, pct == 0 ? "#444444" : "#dddddd", 1);
+  // The percent axis starts a little below the lowest value (at a multiple of 5), so that 93 % and
+  // 100 % do not look alike; the axis title says where it starts.
+  double lowest = 1.0;
+  for (const auto& v : values)
+    for (double x : v) lowest = std::min(lowest, std::clamp(x, 0.0, 1.0));
+  const int floor_pct = std::max(0, static_cast<int>(std::floor((100 * lowest - 2) / 5)) * 5);
+  const int span = 100 - floor_pct;
+  const int step = span <= 10 ? 2 : span <= 25 ? 5 : span <= 50 ? 10 : 20;
+  auto y_of = [&](double fraction) { return axis_y - plot_h * (100 * fraction - floor_pct) / span; };
+  for (int pct = floor_pct; pct <= 100; pct += step) {
+    const double y = y_of(pct / 100.0);
+    svg.line(left, y, left + plot_w, y, pct == floor_pct ? "#444444" : "#dddddd", 1);
     svg.text(left - 8, y + 4, std::to_string(pct), 12, "end", "fill=\"#444444\"");
   }
   svg.line(left, plot_top, left, axis_y, "#444444", 1);
-  svg.text(left - 50, plot_top + plot_h / 2, "Percent (%)", 13, "middle", "fill=\"#222222\"", -90);
+  svg.text(left - 50, plot_top + plot_h / 2, floor_pct > 0 ? fmt::format("Percent (axis from {} %)", floor_pct) : "Percent (%)",
+           13, "middle", "fill=\"#222222\"", -90);
 
   for (std::size_t g = 0; g < groups.size(); ++g) {
     const double gx = left + g * group_w + group_pad / 2;
     for (std::size_t k = 0; k < 4; ++k) {
       const double v = std::clamp(values[g][k], 0.0, 1.0);
-      const double h = plot_h * v;
+      const double h = axis_y - y_of(v);
       const double x = gx + k * (bar_w + bar_gap);
       svg.rect(x, axis_y - h, bar_w, h, eval::kMetricColours[k], {},
                fmt::format("{}: {} {:.2f}%", groups[g], kMetricNames[k], 100 * values[g][k]));

@@ -52,11 +52,11 @@ TEST(Report, WritesMarkdownAndPictures) {
   const MetricsReport r = sample();
   write_report(out, r, {"Benchmark <CboTM>", "data/bench", "cboscan eval data/bench --out report", "2026-12-12T17:00:00Z"});
 
-  for (const char* name : {"report.md", "summary.svg", "window_metrics.svg", "window_confusion.svg", "door_metrics.svg",
-                           "door_confusion.svg"}) {
+  // The per-label bars said no more than the per-label table: gone. Without scores, no score plots.
+  for (const char* name : {"report.md", "summary.svg", "window_confusion.svg", "door_confusion.svg"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(out / name)) << name;
   }
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(out), {}), 6) << "temporary files left behind";
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(out), {}), 4) << "temporary files left behind";
 
   const std::string md = slurp(out / "report.md");
   EXPECT_EQ(md.rfind("# Benchmark \\<CboTM\\>\n", 0), 0U) << md.substr(0, 80);
@@ -68,7 +68,8 @@ TEST(Report, WritesMarkdownAndPictures) {
                             "| :--- | ---: | ---: | ---: | ---: | ---: |\n"
                             "| window | 90.00 | 90.40 | 90.00 | 89.97 | 40 |\n"));
   EXPECT_THAT(md, HasSubstr("## Model window"));
-  EXPECT_THAT(md, HasSubstr("](window_metrics.svg)"));
+  EXPECT_THAT(md, Not(HasSubstr("_metrics.svg")));
+  EXPECT_THAT(md, Not(HasSubstr("## Frames read wrong")));  // no predictions given
   EXPECT_THAT(md, HasSubstr("](window_confusion.svg)"));
   EXPECT_THAT(md, HasSubstr("| True \\ Predicted | open | closed |\n| :--- | ---: | ---: |\n"
                             "| **open** | **17** | 3 |\n| **closed** | 1 | **19** |\n"));
@@ -89,7 +90,7 @@ TEST(Report, SvgsAreWellFormedAndComplete) {
   EXPECT_EQ(bars.rfind("<?xml", 0), 0U);
   EXPECT_THAT(bars, HasSubstr("xmlns=\"http://www.w3.org/2000/svg\""));
   EXPECT_THAT(bars, Not(HasSubstr("href")));  // self-contained
-  for (const char* s : {">Accuracy<", ">Precision<", ">Recall<", ">F1<", ">Percent (%)<", ">Label<", ">open<",
+  for (const char* s : {">Accuracy<", ">Precision<", ">Recall<", ">F1<", ">Percent (axis from 80 %)<", ">Label<", ">open<",
                         ">closed<", ">94.4<", ">100<"}) {
     EXPECT_THAT(bars, HasSubstr(s));
   }
@@ -119,13 +120,49 @@ TEST(Report, UnsafeModelNamesBecomeSafeFileNames) {
   const std::vector<Prediction> p = {{"", "", "fire ext/<1>", "a&b", "a&b"}, {"", "", "fire_ext__1_", "x", "x"}};
   const MetricsReport r = compute_metrics(p);
   write_report(dir.path(), r, {"t", "d", "c", "now"});
-  EXPECT_TRUE(std::filesystem::exists(dir / "fire_ext__1__metrics.svg"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "fire_ext__1_-2_metrics.svg"));  // no clash
+  EXPECT_TRUE(std::filesystem::exists(dir / "fire_ext__1__confusion.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "fire_ext__1_-2_confusion.svg"));  // no clash
   std::string why;
   const std::string heat = slurp(dir / "fire_ext__1__confusion.svg");
   EXPECT_TRUE(well_formed(heat, why)) << why;
   EXPECT_THAT(heat, HasSubstr(">a&amp;b<"));
   EXPECT_THAT(slurp(dir / "report.md"), HasSubstr("## Model fire ext/\\<1\\>"));
+}
+
+TEST(Report, ListsTheFramesReadWrongWithTheirPicturesAndPlotsTheScores) {
+  ScratchDir dir;
+  std::vector<Prediction> p;
+  for (int i = 0; i < 8; ++i) {
+    Prediction right{"test/door/closed/" + std::to_string(i) + ".pcd", "door_1", "door", "closed", "closed", 0.95 - 0.01 * i};
+    right.runner_up = "open";
+    right.runner_up_score = 0.7;
+    right.threshold = 0.8;
+    p.push_back(right);
+  }
+  Prediction wrong{"test/door/open/9.pcd", "door_1", "door", "open", "closed", 0.83};
+  wrong.runner_up = "open";
+  wrong.runner_up_score = 0.81;
+  wrong.threshold = 0.8;
+  p.push_back(wrong);
+  const MetricsReport r = compute_metrics(p, {{"door", {"closed", "open"}}});
+  ReportDetails details{p, std::vector<std::string>(p.size())};
+  details.pictures.back() = "misread/001_door_1.png";
+  write_report(dir.path(), r, {"t", "d", "c", "now"}, details);
+  const std::string md = slurp(dir / "report.md");
+  EXPECT_THAT(md, HasSubstr("## Frames read wrong\n\n1 frame of 9."));
+  EXPECT_THAT(md, HasSubstr("| `test/door/open/9.pcd` | door_1 | open | closed | 0.830 | open 0.810 | 0.020 | "
+                            "[picture](misread/001_door_1.png) |"));
+  EXPECT_THAT(md, HasSubstr("![test/door/open/9.pcd: open read as closed](misread/001_door_1.png)"));
+  EXPECT_THAT(md, HasSubstr("](door_scores.svg)"));
+  const std::string scores = slurp(dir / "door_scores.svg");
+  std::string why;
+  EXPECT_TRUE(well_formed(scores, why)) << why;
+  std::size_t dots = 0;
+  for (auto pos = scores.find("<circle"); pos != std::string::npos; pos = scores.find("<circle", pos + 1)) ++dots;
+  EXPECT_EQ(dots, 9U);
+  EXPECT_THAT(scores, HasSubstr("score (axis from 0.75)"));  // just below the lowest score or threshold, not at 0
+  // The summary's percent axis starts below the lowest figure, not at 0.
+  EXPECT_THAT(slurp(dir / "summary.svg"), HasSubstr("axis from"));
 }
 
 TEST(Report, EmptyReportStillWritesMarkdown) {

@@ -6,6 +6,7 @@ add_executable(cboscan
   eval_command.cpp
   metrics_command.cpp
   progress.cpp
+  show_command.cpp
   synth_command.cpp
   patrol_command.cpp
   map_command.cpp

@@ -6,11 +6,13 @@
 #include <cbostm/eval/metrics.hpp>
 #include <cbostm/eval/pose_metrics.hpp>
 #include <cbostm/eval/report.hpp>
+#include <cbostm/inspector.hpp>
 #include <cbostm/match/template_store.hpp>
 
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -33,7 +35,11 @@ struct EvaluationOptions {
 };
 
 struct Evaluation {
+  std::filesystem::path dataset;    // as given to evaluate_dataset
   std::vector<Template> templates;  // as used (recorded from train/, sources relative to the dataset)
+  // The site and what classified the test frames (over `templates`), kept to draw the misread ones.
+  std::shared_ptr<const Site> site;
+  std::shared_ptr<const Inspector> inspector;
   bool recorded = false;            // the templates were recorded from train/ (not given)
   std::vector<Prediction> predictions;
   std::vector<PoseObservation> poses;  // frames whose truth has a pose or an angle, for objects with a reference
@@ -46,8 +52,10 @@ struct Evaluation {
 // cbostm::Error naming the dataset for a missing split, or test frames of an object without templates.
 [[nodiscard]] Evaluation evaluate_dataset(const std::filesystem::path& dataset, const EvaluationOptions& options = {});
 
-// Writes OUT/predictions.csv, OUT/metrics.json, the report (OUT/report.md and its charts) and, when
-// the templates were recorded, OUT/templates/.
+// Writes OUT/predictions.csv, OUT/metrics.json, the report (OUT/report.md and its charts, and
+// OUT/misread/ with a `cboscan show` picture of each of the first kMaxMisreadPictures frames read
+// wrong) and, when the templates were recorded, OUT/templates/.
+inline constexpr std::size_t kMaxMisreadPictures = 40;
 void write_evaluation(const std::filesystem::path& out, const Evaluation& evaluation, const ReportContext& context);
 
 }  // namespace cbostm

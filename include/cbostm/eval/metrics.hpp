@@ -22,6 +22,11 @@ struct Prediction {
   // What the frame saw of the area (AreaVisibility); NaN where it could not tell. Written, not read.
   double seen_share = std::numeric_limits<double>::quiet_NaN();
   double hidden_share = std::numeric_limits<double>::quiet_NaN();
+  // The runner-up label and its score, and the reject threshold in force, where the classifier
+  // gave them (an evaluation; not in predictions.csv). For the report's misread frames and scores.
+  std::string runner_up = {};
+  double runner_up_score = std::numeric_limits<double>::quiet_NaN();
+  double threshold = std::numeric_limits<double>::quiet_NaN();
 };
 
 // All fractions in [0, 1].
