@@ -3,6 +3,7 @@
 #include "bag_input.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 #include <cbostm/bag/bag_frames.hpp>
 #include <cbostm/map/bag_truth.hpp>
@@ -18,6 +19,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <set>
 #include <thread>
@@ -228,9 +230,12 @@ void run(const PatrolOptions& o) {
     if (list.frames.empty() && list.refused.empty() && bags.empty())
       throw cbostm::Error("patrol: no .pcd, .ply, depth image or .bag frames in the inputs");
     for (const auto& [path, reason] : list.refused) loop.refused(path, reason);
+    std::optional<ProgressBar> bar;
+    if (list.frames.size() > 1) bar.emplace(list.frames.size(), "patrol", o.quiet);
     for (const auto& f : list.frames) {
       if (g_stop) break;
       loop.frame(f);
+      if (bar) bar->tick(f.path.string());
     }
   }
   for (const auto& path : bags) {
@@ -295,7 +300,7 @@ void add_patrol_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--on-alert", o->on_alert, "Shell command run for each alert event, with its JSON line on stdin");
-  cmd->add_flag("--quiet", o->quiet, "Log only skipped frames and refused templates");
+  cmd->add_flag("--quiet", o->quiet, "Log only skipped frames and refused templates; no progress");
   o->bag.add_to(*cmd);
   cmd->callback([o] { run(*o); });
 }
