@@ -39,12 +39,17 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common io filters octree)
 # packages are installed.
 include(CbostmRos)
 include(CbostmRosNode)
+# Optional: the Python bindings (python/), when pybind11, Python's headers and numpy are installed.
+include(CbostmPython)
 
 # Installed binaries find cbostm's libraries without LD_LIBRARY_PATH.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 add_subdirectory(src)
 add_subdirectory(tools)
+if(CBOSTM_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(CBOSTM_BUILD_TESTS)
   enable_testing()

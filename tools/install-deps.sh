@@ -11,6 +11,7 @@ packages=(
   libcairo2-dev fonts-dejavu-core  # pictures (src/viz): PNG and SVG with text, one drawing path
   liboctomap-dev  # the free-space peer of pipeline_bench (BM_octomap_insert_frame); optional in CMake
   python3 python3-yaml  # the 100-hour run's scripts (tests/map/long_run, docs/patrol.md)
+  pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-dev  # the Python bindings (docs/python.md)
   # ROS 1 (Debian's own packaging): rosbag reading and TF (src/bag), the node, rosmaster and `rosbag play`.
   # Without them the library and cboscan build without bag support (docs/building.md).
   librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev libtf2-dev libtf2-msgs-dev
