@@ -5,7 +5,7 @@ set(CBOSTM_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/cbostm)
 # NO_EXTRAS: no LTO or stripping, as for the library itself.
 pybind11_add_module(_cbostm MODULE NO_EXTRAS
   src/module.cpp src/error.cpp src/pose_arg.cpp src/points_array.cpp src/depth_array.cpp src/results.cpp
-  src/site.cpp src/inspector.cpp src/record.cpp src/semantic_map.cpp)
+  src/site.cpp src/frame_file.cpp src/inspector.cpp src/record.cpp src/semantic_map.cpp)
 target_link_libraries(_cbostm PRIVATE cbostm::inspect cbostm::map cbostm::match cbostm::io fmt::fmt)
 cbostm_target_options(_cbostm)
 # The build tree's RPATH (CMake's own, absolute) reaches build/src/*; the installed module finds the

@@ -18,12 +18,12 @@ import os
 from typing import List, Optional, Union
 
 from ._cbostm import (Error, Inspector, SemanticMap, Site, TemplateStore, __version__, load_site,
-                      record)
-from .results import (Alert, MapCounts, MapObject, ObjectResult, Observation, Pose, Robot,
+                      read_frame, record)
+from .results import (Alert, FrameData, MapCounts, MapObject, ObjectResult, Observation, Pose, Robot,
                       SiteObject, TemplateInfo, Visibility)
 
-__all__ = ["Error", "Inspector", "SemanticMap", "Site", "TemplateStore", "load_site", "record",
-           "classify_file", "ObjectResult", "Pose", "Visibility", "TemplateInfo", "SiteObject", "Robot",
+__all__ = ["Error", "Inspector", "SemanticMap", "Site", "TemplateStore", "load_site", "read_frame",
+           "record", "classify_file", "FrameData", "ObjectResult", "Pose", "Visibility", "TemplateInfo", "SiteObject", "Robot",
            "Observation", "Alert", "MapObject", "MapCounts", "__version__"]
 
 PathLike = Union[str, "os.PathLike[str]"]

@@ -12,7 +12,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-__all__ = ["ObjectResult", "Pose", "Visibility", "TemplateInfo", "SiteObject", "Robot",
+__all__ = ["FrameData", "ObjectResult", "Pose", "Visibility", "TemplateInfo", "SiteObject", "Robot",
            "Observation", "Alert", "MapObject", "MapCounts"]
 
 
@@ -22,11 +22,23 @@ def _number(x: float) -> Optional[float]:
 
 
 @dataclass(frozen=True, eq=False)
+class FrameData:
+    """A frame file as cbostm.read_frame reads it: points H x W x 3 (organised) or N x 3, float32,
+    in the sensor frame [m], NaN for no return; W_T_S the file's sensor pose (4x4; identity when the
+    file has none); stamp [s since the epoch] and intrinsics (dict) where the file gives them."""
+    points: np.ndarray = field(repr=False)
+    W_T_S: np.ndarray
+    source: str
+    stamp: Optional[float] = None
+    intrinsics: Optional[Dict[str, float]] = None
+
+
+@dataclass(frozen=True, eq=False)
 class Pose:
     """Where an object is: W_T_O (4x4), its translation xyz [m] and roll, pitch, yaw [deg] as
     cboscan prints them, the share of points the reference explains (fitness, 0..1), the inliers'
     rmse [m], and the opening angle about the hinge [deg] for a hinged object (else None)."""
-    W_T_O: np.ndarray
+    W_T_O: np.ndarray = field(repr=False)
     xyz: Tuple[float, float, float]
     rpy: Tuple[float, float, float]
     fitness: float
@@ -84,7 +96,7 @@ class ObjectResult:
     pose_status: str
     pose_reason: str
     shift: Tuple[int, int, int]
-    reference_W_T_O: Optional[np.ndarray] = None
+    reference_W_T_O: Optional[np.ndarray] = field(default=None, repr=False)
     json: str = field(default="", repr=False)
 
     def to_dict(self) -> Dict[str, Any]:

@@ -2,13 +2,13 @@
 // numpy arrays, depth images and frame files.
 #include "bindings.hpp"
 #include "depth_array.hpp"
+#include "frame_file.hpp"
 #include "points_array.hpp"
 #include "pose_arg.hpp"
 #include "results.hpp"
 
 #include <cbostm/core/error.hpp>
 #include <cbostm/inspector.hpp>
-#include <cbostm/match/load_frame.hpp>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -170,16 +170,8 @@ void bind_inspector(py::module_& m) {
              const std::optional<std::string>& robot, const py::handle& base_pose, const std::optional<std::string>& object,
              const std::optional<std::filesystem::path>& intrinsics, std::optional<double> depth_scale,
              const std::string& depth_convention) {
-            DepthInput input;
-            if (intrinsics) input.camera = read_camera_intrinsics(*intrinsics);
-            input.depth_scale = depth_scale;
-            input.convention = parse_depth_convention(depth_convention);
-            Frame frame;
-            {
-              py::gil_scoped_release unlocked;
-              frame = load_frame(path, input, self.site_.get(), robot.value_or(""));
-            }
-            frame.source = path.string();  // as cboscan names the frame: the path as given
+            const Frame frame =
+                read_frame_file(path, {intrinsics, depth_scale, depth_convention, robot}, self.site_.get());
             const Eigen::Isometry3d pose = sensor_pose_arg(self.site_.get(), W_T_S, robot, base_pose, frame.W_T_S);
             return self.inspect(frame, pose, object);
           },

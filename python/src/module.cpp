@@ -8,6 +8,7 @@ PYBIND11_MODULE(_cbostm, m) {
   m.attr("__version__") = CBOSTM_VERSION;
   cbostm::python::bind_error(m);
   cbostm::python::bind_site(m);
+  cbostm::python::bind_frame_file(m);
   cbostm::python::bind_inspector(m);
   cbostm::python::bind_record(m);
   cbostm::python::bind_semantic_map(m);

@@ -1,13 +1,13 @@
 // cbostm.record: labelled templates of one object into a store, as `cboscan record` stores them
 // (all of one call's files or none, docs/templates.md#batches).
 #include "bindings.hpp"
+#include "frame_file.hpp"
 #include "points_array.hpp"
 #include "pose_arg.hpp"
 #include "results.hpp"
 
 #include <cbostm/core/error.hpp>
 #include <cbostm/core/occupancy.hpp>
-#include <cbostm/match/load_frame.hpp>
 #include <cbostm/match/recorder.hpp>
 #include <cbostm/pose/object_pose.hpp>
 
@@ -25,7 +25,7 @@ using namespace py::literals;
 
 // One frame argument, a path or a numpy array of points, as a Frame with the sensor pose to use.
 std::pair<Frame, Eigen::Isometry3d> frame_arg(const py::handle& item, std::size_t index, const Site& site,
-                                              const DepthInput& depth, const py::handle& W_T_S,
+                                              const FrameFileOptions& file_options, const py::handle& W_T_S,
                                               const std::optional<std::string>& robot, const py::handle& base_pose) {
   if (py::isinstance<py::array>(item)) {
     const PointsArray a = points_arg(item);
@@ -34,8 +34,7 @@ std::pair<Frame, Eigen::Isometry3d> frame_arg(const py::handle& item, std::size_
     return {std::move(frame), sensor_pose_arg(&site, W_T_S, robot, base_pose, Eigen::Isometry3d::Identity())};
   }
   const auto path = item.cast<std::filesystem::path>();
-  Frame frame = load_frame(path, depth, &site, robot.value_or(""));
-  frame.source = path.string();
+  Frame frame = read_frame_file(path, file_options, &site);
   const Eigen::Isometry3d pose = sensor_pose_arg(&site, W_T_S, robot, base_pose, frame.W_T_S);
   return {std::move(frame), pose};
 }
@@ -47,10 +46,7 @@ py::list record(const std::shared_ptr<Site>& site, const std::string& object_id,
                 const std::string& depth_convention) {
   const ObjectSpec& object = site->object(object_id);
   const TemplateStore store(templates ? *templates : site->path.parent_path() / "templates");
-  DepthInput depth;
-  if (intrinsics) depth.camera = read_camera_intrinsics(*intrinsics);
-  depth.depth_scale = depth_scale;
-  depth.convention = parse_depth_convention(depth_convention);
+  const FrameFileOptions file_options{intrinsics, depth_scale, depth_convention, robot};
   const py::module_ time = py::module_::import("time");
   const auto now = time.attr("strftime")("%Y-%m-%dT%H:%M:%SZ", time.attr("gmtime")()).cast<std::string>();
 
@@ -63,7 +59,7 @@ py::list record(const std::shared_ptr<Site>& site, const std::string& object_id,
   std::vector<Template> recorded;
   std::vector<std::vector<Eigen::Vector3f>> crops;
   for (std::size_t i = 0; i < items.size(); ++i) {
-    auto [frame, pose] = frame_arg(items[i], i, *site, depth, W_T_S, robot, base_pose);
+    auto [frame, pose] = frame_arg(items[i], i, *site, file_options, W_T_S, robot, base_pose);
     recorded.push_back(record_template(frame, pose, object, label, robot.value_or(""), now));
     if (!reference) continue;
     crops.push_back(crop_to_area(frame, pose, object.area));
