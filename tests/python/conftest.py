@@ -6,6 +6,7 @@ CBOSTM_EXTERNAL_DATA and PYTHONPATH=<build>/python; run by hand, the defaults be
 checkout's build/.
 """
 import json
+import math
 import os
 import subprocess
 from pathlib import Path
@@ -35,6 +36,13 @@ def classify_json(frames, site, templates):
     for line in out.splitlines():
         lines.setdefault(json.loads(line)["file"], []).append(line)
     return lines
+
+
+def xyz_rpy(T):
+    """x, y, z, roll, pitch, yaw (m, deg; R = Rz Ry Rx) of a 4x4 pose, rounded as one would type them."""
+    R = T[:3, :3]
+    rpy = [math.atan2(R[2, 1], R[2, 2]), -math.asin(R[2, 0]), math.atan2(R[1, 0], R[0, 0])]
+    return [round(v, 4) for v in T[:3, 3]] + [round(math.degrees(a), 4) for a in rpy]
 
 
 class Sample:

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import cbostm
-from conftest import OFFICE1_SITE, classify_json, cboscan
+from conftest import OFFICE1_SITE, classify_json, cboscan, xyz_rpy
 
 
 def assert_same(cli, ours, path="$"):
@@ -83,13 +83,6 @@ def test_the_real_office1_frame(office1):
     f = cbostm.read_frame(office1)
     inspector = cbostm.Inspector(str(OFFICE1_SITE), str(templates))
     check_against_cli(inspector.inspect(f.points, f.W_T_S, source=str(office1)), lines, site)
-
-
-def xyz_rpy(T):
-    """x, y, z, roll, pitch, yaw (m, deg; R = Rz Ry Rx) of a 4x4 pose, rounded as one would type them."""
-    R = T[:3, :3]
-    rpy = [math.atan2(R[2, 1], R[2, 2]), -math.asin(R[2, 0]), math.atan2(R[1, 0], R[0, 0])]
-    return [round(v, 4) for v in T[:3, 3]] + [round(math.degrees(a), 4) for a in rpy]
 
 
 def test_sensor_pose_given_or_from_the_site_robot(sample):
