@@ -45,6 +45,25 @@ def xyz_rpy(T):
     return [round(v, 4) for v in T[:3, 3]] + [round(math.degrees(a), 4) for a in rpy]
 
 
+def assert_same(cli, ours, path="$"):
+    """The CLI's JSON value and to_dict()'s: the same keys in the same order, equal strings and
+    booleans, numbers within 1e-9 (relative; the CLI prints 10 significant digits)."""
+    if isinstance(cli, dict):
+        assert isinstance(ours, dict), path
+        assert list(cli) == list(ours), path
+        for k in cli:
+            assert_same(cli[k], ours[k], f"{path}.{k}")
+    elif isinstance(cli, list):
+        assert isinstance(ours, list) and len(cli) == len(ours), path
+        for i, (a, b) in enumerate(zip(cli, ours)):
+            assert_same(a, b, f"{path}[{i}]")
+    elif isinstance(cli, bool) or cli is None or isinstance(cli, str):
+        assert cli == ours, f"{path}: {cli!r} != {ours!r}"
+    else:
+        assert isinstance(ours, (int, float)) and not isinstance(ours, bool), path
+        assert math.isclose(cli, ours, rel_tol=1e-9, abs_tol=1e-9), f"{path}: {cli} != {ours}"
+
+
 class Sample:
     """The sample dataset: site.yaml, train/ and test/ frames, and templates recorded from train/
     (with their pose references) by `cboscan eval`, as the README's tour does."""

@@ -1,32 +1,12 @@
 """The bindings give cboscan classify's answers: on every test frame of the sample dataset and on
 the real office1 Kinect frame, from the file and from the same points as a numpy array."""
 import json
-import math
 
 import numpy as np
 import pytest
 
 import cbostm
-from conftest import OFFICE1_SITE, classify_json, cboscan, xyz_rpy
-
-
-def assert_same(cli, ours, path="$"):
-    """The CLI's JSON value and to_dict()'s: the same keys in the same order, equal strings and
-    booleans, numbers within 1e-9 (relative; the CLI prints 10 significant digits)."""
-    if isinstance(cli, dict):
-        assert isinstance(ours, dict), path
-        assert list(cli) == list(ours), path
-        for k in cli:
-            assert_same(cli[k], ours[k], f"{path}.{k}")
-    elif isinstance(cli, list):
-        assert isinstance(ours, list) and len(cli) == len(ours), path
-        for i, (a, b) in enumerate(zip(cli, ours)):
-            assert_same(a, b, f"{path}[{i}]")
-    elif isinstance(cli, bool) or cli is None or isinstance(cli, str):
-        assert cli == ours, f"{path}: {cli!r} != {ours!r}"
-    else:
-        assert isinstance(ours, (int, float)) and not isinstance(ours, bool), path
-        assert math.isclose(cli, ours, rel_tol=1e-9, abs_tol=1e-9), f"{path}: {cli} != {ours}"
+from conftest import OFFICE1_SITE, assert_same, classify_json, cboscan, xyz_rpy
 
 
 def check_against_cli(results, lines, site):
