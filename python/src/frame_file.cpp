@@ -3,6 +3,7 @@
 
 #include "bindings.hpp"
 #include "pose_arg.hpp"
+#include "site_arg.hpp"
 
 #include <cbostm/match/load_frame.hpp>
 
@@ -42,9 +43,10 @@ py::array points_array(std::vector<Eigen::Vector3f>&& points, std::uint32_t widt
   return py::array_t<float>(shape, reinterpret_cast<float*>(owned->data()), owner);
 }
 
-py::object read_frame(const std::filesystem::path& path, const std::shared_ptr<Site>& site,
+py::object read_frame(const std::filesystem::path& path, const py::object& site_or_path,
                       const std::optional<std::string>& robot, const std::optional<std::filesystem::path>& intrinsics,
                       std::optional<double> depth_scale, const std::string& depth_convention) {
+  const std::shared_ptr<const Site> site = site_or_path.is_none() ? nullptr : site_arg(site_or_path);
   Frame frame = read_frame_file(path, {intrinsics, depth_scale, depth_convention, robot}, site.get());
   py::object K = py::none();
   if (frame.intrinsics)
@@ -61,11 +63,11 @@ py::object read_frame(const std::filesystem::path& path, const std::shared_ptr<S
 }  // namespace
 
 void bind_frame_file(py::module_& m) {
-  m.def("read_frame", &read_frame, py::arg("path"), py::kw_only(), py::arg("site") = nullptr,
+  m.def("read_frame", &read_frame, py::arg("path"), py::kw_only(), py::arg("site") = py::none(),
         py::arg("robot") = py::none(), py::arg("intrinsics") = py::none(), py::arg("depth_scale") = py::none(),
         py::arg("depth_convention") = "linear",
         "Reads a frame file as cboscan does (.pcd, .ply, or a depth image .png .tif .pgm with its camera: the "
-        "intrinsics file, else camera_info.yaml beside it, else robot's sensor in `site`) into a cbostm.FrameData: "
+        "intrinsics file, else camera_info.yaml beside it, else robot's sensor in `site`, a cbostm.Site or a site file path) into a cbostm.FrameData: "
         "points H x W x 3 (organised) or N x 3 float32, W_T_S (the file's sensor pose, 4x4), stamp, intrinsics.");
 }
 

@@ -6,6 +6,7 @@
 #include "points_array.hpp"
 #include "pose_arg.hpp"
 #include "results.hpp"
+#include "site_arg.hpp"
 
 #include <cbostm/core/error.hpp>
 #include <cbostm/inspector.hpp>
@@ -58,11 +59,6 @@ class PyInspector {
   mutable std::shared_mutex mutex_;
 };
 
-std::shared_ptr<const Site> site_arg(const py::handle& site) {
-  if (py::isinstance<Site>(site)) return site.cast<std::shared_ptr<Site>>();
-  return std::make_shared<Site>(load_site(site.cast<std::filesystem::path>()));
-}
-
 // A TemplateStore, a folder, or None for templates/ beside the site file (as cboscan's default).
 std::shared_ptr<TemplateStore> store_arg(const py::handle& store, const Site& site) {
   if (py::isinstance<TemplateStore>(store)) return store.cast<std::shared_ptr<TemplateStore>>();
@@ -108,7 +104,7 @@ void bind_inspector(py::module_& m) {
   py::class_<PyInspector>(m, "Inspector",
                           "Classifies every object of a site in a frame against its templates: cboscan classify's "
                           "answers, from numpy arrays or files. inspect* may run in several threads at once.")
-      .def(py::init([](const py::handle& site, const py::handle& store) {
+      .def(py::init([](const py::object& site, const py::object& store) {
              std::shared_ptr<const Site> s = site_arg(site);
              return std::make_unique<PyInspector>(s, store_arg(store, *s));
            }),
@@ -121,9 +117,9 @@ void bind_inspector(py::module_& m) {
       .def("refresh", &PyInspector::refresh, "Re-reads the template store if a file changed; True if it did.")
       .def(
           "inspect",
-          [](const PyInspector& self, const py::handle& points, const py::handle& W_T_S,
-             const std::optional<std::string>& robot, const py::handle& base_pose, const std::optional<std::string>& object,
-             const py::handle& intrinsics, const std::string& source) {
+          [](const PyInspector& self, const py::object& points, const py::object& W_T_S,
+             const std::optional<std::string>& robot, const py::object& base_pose, const std::optional<std::string>& object,
+             const py::object& intrinsics, const std::string& source) {
             PointsArray a = points_arg(points);
             a.view.source = source;
             if (!intrinsics.is_none() && a.view.organised())
@@ -146,9 +142,9 @@ void bind_inspector(py::module_& m) {
               .c_str())
       .def(
           "inspect_depth",
-          [](const PyInspector& self, const py::handle& depth, const py::handle& intrinsics,
-             std::optional<double> depth_scale, const py::handle& W_T_S, const std::optional<std::string>& robot,
-             const py::handle& base_pose, const std::optional<std::string>& object, const std::string& source) {
+          [](const PyInspector& self, const py::object& depth, const py::object& intrinsics,
+             std::optional<double> depth_scale, const py::object& W_T_S, const std::optional<std::string>& robot,
+             const py::object& base_pose, const std::optional<std::string>& object, const std::string& source) {
             const Frame frame = depth_arg(depth, intrinsics, depth_scale, source);
             const Eigen::Isometry3d pose =
                 sensor_pose_arg(self.site_.get(), W_T_S, robot, base_pose, Eigen::Isometry3d::Identity());
@@ -166,8 +162,8 @@ void bind_inspector(py::module_& m) {
               .c_str())
       .def(
           "inspect_file",
-          [](const PyInspector& self, const std::filesystem::path& path, const py::handle& W_T_S,
-             const std::optional<std::string>& robot, const py::handle& base_pose, const std::optional<std::string>& object,
+          [](const PyInspector& self, const std::filesystem::path& path, const py::object& W_T_S,
+             const std::optional<std::string>& robot, const py::object& base_pose, const std::optional<std::string>& object,
              const std::optional<std::filesystem::path>& intrinsics, std::optional<double> depth_scale,
              const std::string& depth_convention) {
             const Frame frame =

@@ -5,6 +5,7 @@
 #include "points_array.hpp"
 #include "pose_arg.hpp"
 #include "results.hpp"
+#include "site_arg.hpp"
 
 #include <cbostm/core/error.hpp>
 #include <cbostm/core/occupancy.hpp>
@@ -29,7 +30,7 @@ std::pair<Frame, Eigen::Isometry3d> frame_arg(const py::handle& item, std::size_
                                               const std::optional<std::string>& robot, const py::handle& base_pose) {
   if (py::isinstance<py::array>(item)) {
     const PointsArray a = points_arg(item);
-    Frame frame = to_frame(a.view);  // record_template keeps nothing of it but the signature
+    Frame frame = to_frame(a.view);  // record_template reads a Frame: the points are copied
     frame.source = fmt::format("array {}", index);
     return {std::move(frame), sensor_pose_arg(&site, W_T_S, robot, base_pose, Eigen::Isometry3d::Identity())};
   }
@@ -39,11 +40,12 @@ std::pair<Frame, Eigen::Isometry3d> frame_arg(const py::handle& item, std::size_
   return {std::move(frame), pose};
 }
 
-py::list record(const std::shared_ptr<Site>& site, const std::string& object_id, const std::string& label,
-                const py::handle& frames, const std::optional<std::filesystem::path>& templates, const py::handle& W_T_S,
-                const std::optional<std::string>& robot, const py::handle& base_pose, bool reference,
+py::list record(const py::object& site_or_path, const std::string& object_id, const std::string& label,
+                const py::object& frames, const std::optional<std::filesystem::path>& templates, const py::object& W_T_S,
+                const std::optional<std::string>& robot, const py::object& base_pose, bool reference,
                 const std::optional<std::filesystem::path>& intrinsics, std::optional<double> depth_scale,
                 const std::string& depth_convention) {
+  const std::shared_ptr<const Site> site = site_arg(site_or_path);
   const ObjectSpec& object = site->object(object_id);
   const TemplateStore store(templates ? *templates : site->path.parent_path() / "templates");
   const FrameFileOptions file_options{intrinsics, depth_scale, depth_convention, robot};
@@ -96,7 +98,7 @@ void bind_record(py::module_& m) {
         py::arg("base_pose") = py::none(), py::arg("reference") = false, py::arg("intrinsics") = py::none(),
         py::arg("depth_scale") = py::none(), py::arg("depth_convention") = "linear",
         "Records templates of `object` labelled `label` (one of its labels) into the store `templates` (a folder; "
-        "None: templates/ beside the site file), as cboscan record does. frames: a frame file path, a numpy array "
+        "None: templates/ beside the site file), as cboscan record does. site: a cbostm.Site or a site file path. frames: a frame file path, a numpy array "
         "of points (N x 3 or H x W x 3, as Inspector.inspect reads them; copied), or a list of them. W_T_S, robot, "
         "base_pose: as for Inspector.inspect (files default to their own sensor pose, arrays to the world frame). "
         "reference: also keep the area's points beside each template for pose estimation. Every frame is read "

@@ -2,6 +2,7 @@
 #include "bindings.hpp"
 #include "pose_arg.hpp"
 #include "results.hpp"
+#include "site_arg.hpp"
 
 #include <cbostm/match/site.hpp>
 
@@ -11,6 +12,11 @@
 #include <memory>
 
 namespace cbostm::python {
+
+std::shared_ptr<Site> site_arg(const py::handle& site) {
+  if (py::isinstance<Site>(site)) return site.cast<std::shared_ptr<Site>>();
+  return std::make_shared<Site>(load_site(site.cast<std::filesystem::path>()));
+}
 
 void bind_site(py::module_& m) {
   py::class_<Site, std::shared_ptr<Site>>(m, "Site",
@@ -39,7 +45,7 @@ void bind_site(py::module_& m) {
           py::arg("id"), "The object `id`; cbostm.Error listing the known ids for another.")
       .def(
           "sensor_pose",
-          [](const Site& s, const std::string& robot, const py::handle& base_pose) {
+          [](const Site& s, const std::string& robot, const py::object& base_pose) {
             return matrix_of(s.sensor_pose(robot, pose_arg(base_pose, "base_pose")));
           },
           py::arg("robot"), py::arg("base_pose"),
