@@ -133,7 +133,8 @@ void bind_inspector(py::module_& m) {
           py::arg("source") = "",
           (std::string("The objects in view of `points`: a numpy array N x 3 (unorganised) or H x W x 3 (organised, "
                        "pixels row-major), x y z in the sensor frame [m], NaN for no return. float32 is read in place, "
-                       "without a copy, contiguous or strided (e.g. the x y z columns of an N x 4 array); float64 and "
+                       "without a copy, contiguous or strided (e.g. the x y z columns of an N x 4 array), and so are "
+                       "structured arrays of N or H x W records with float32 fields x, y, z (PointCloud2); float64 and "
                        "layouts a frame cannot walk (transposed, negative strides) are copied to float32 first. "
                        "Without W_T_S, robot or base_pose the points are taken to be in the world frame already. "
                        "intrinsics: the pinhole camera of an organised array (as for inspect_depth; estimated from "

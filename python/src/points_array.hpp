@@ -20,7 +20,9 @@ struct PointsArray {
 // (metres, NaN where there is no return). float32 in native byte order at strides a FrameView can
 // walk (not negative, a point's x y z before the next point, rows no closer than a row of points)
 // is read in place; float64, or float32 at other strides (a transposed array), is copied to float32
-// first. TypeError for other dtypes or non-arrays, ValueError for other shapes.
+// first. A structured array of N or H x W records with fields x, y, z (PointCloud2 style) is read
+// in place when those are native float32, else they are copied. TypeError for other dtypes or
+// non-arrays, ValueError for other shapes.
 [[nodiscard]] PointsArray points_arg(const py::handle& points);
 
 }  // namespace cbostm::python

@@ -40,6 +40,33 @@ def test_strided_views_give_the_same_answer(door):
     assert answers(inspector.inspect(frozen, W_T_S)) == want
 
 
+def cloud2(points):
+    """The points as the records of a PointCloud2 from a depth camera (x y z, padding, intensity,
+    rgb: 32 bytes a point), H x W, as ros_numpy gives them."""
+    record = np.dtype({"names": ["x", "y", "z", "intensity", "rgb"], "formats": ["<f4"] * 4 + ["<u4"],
+                       "offsets": [0, 4, 8, 16, 20], "itemsize": 32})
+    cloud = np.zeros(points.shape[:2], record)
+    for k, name in enumerate("xyz"):
+        cloud[name] = points[..., k]
+    return cloud
+
+
+def test_structured_records(door):
+    inspector, points, W_T_S = door
+    want = answers(inspector.inspect(points, W_T_S))
+    cloud = cloud2(points)
+    assert answers(inspector.inspect(cloud, W_T_S)) == want
+    # float64 fields (copied), and the records as one unorganised row.
+    wide = np.zeros(points.shape[:2], [("x", "f8"), ("y", "f8"), ("z", "f8")])
+    for k, name in enumerate("xyz"):
+        wide[name] = points[..., k]
+    assert answers(inspector.inspect(wide, W_T_S)) == want
+    flat = [(r.object, r.label, r.score) for r in inspector.inspect(points.reshape(-1, 3), W_T_S)]
+    assert [(r.object, r.label, r.score) for r in inspector.inspect(cloud.reshape(-1), W_T_S)] == flat
+    with pytest.raises(ValueError, match="fields x, y, z"):
+        inspector.inspect(np.zeros(4, [("x", "f4"), ("y", "f4")]), W_T_S)
+
+
 def test_no_copy_of_float32_points(door):
     """numpy's allocations are traced by tracemalloc: a copy of 480 x 640 x 3 float32 (3.7 MB) would
     show; the library's own working memory (C++) does not."""
@@ -57,6 +84,7 @@ def test_no_copy_of_float32_points(door):
 
     assert peak(points) < size / 10
     assert peak(padded[..., :3]) < size / 10
+    assert peak(cloud2(points)) < size / 10
     assert peak(points.astype(np.float64)) >= size  # float64 is copied to float32, as documented
 
 
