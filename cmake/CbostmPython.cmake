@@ -1,5 +1,6 @@
 # Python bindings (python/, docs/python.md) with Debian's pybind11-dev, python3-dev and
-# python3-numpy. Defines CBOSTM_WITH_PYTHON, ON by default when all are there, and
+# python3-numpy. Defines CBOSTM_WITH_PYTHON, ON by default when all are there (and the libraries
+# are shared, without sanitizers), and
 # CBOSTM_PYTHON_INSTALL_DIR, where `cmake --install` puts the package `cbostm`.
 #
 # The interpreter: Python3_EXECUTABLE if given, else the first python3 on PATH (then /usr/bin) that
@@ -33,12 +34,22 @@ if(Python3_FOUND)
     list(APPEND _py_missing "python3-numpy (for ${Python3_EXECUTABLE})")
   endif()
 endif()
+# The module links cbostm's shared libraries (static ones are not built position-independent).
+if(NOT BUILD_SHARED_LIBS)
+  list(APPEND _py_missing "BUILD_SHARED_LIBS=ON")
+endif()
 if(_py_missing)
   set(_py_found OFF)
 else()
   set(_py_found ON)
 endif()
-option(CBOSTM_WITH_PYTHON "Build the Python bindings (python/) with pybind11 (default: ON when found)" ${_py_found})
+# A sanitized module loads only into an interpreter started with the sanitizer's runtime
+# (LD_PRELOAD): off by default in sanitizer builds (tools/sanitize.sh), on if asked for.
+set(_py_default ${_py_found})
+if(CBOSTM_SANITIZE OR CBOSTM_FUZZ)
+  set(_py_default OFF)
+endif()
+option(CBOSTM_WITH_PYTHON "Build the Python bindings (python/) with pybind11 (default: ON when found)" ${_py_default})
 if(CBOSTM_WITH_PYTHON AND _py_missing)
   message(FATAL_ERROR "CBOSTM_WITH_PYTHON is ON but these are missing: ${_py_missing}. "
                       "Run tools/install-deps.sh, or configure with -DCBOSTM_WITH_PYTHON=OFF (docs/python.md).")
@@ -51,6 +62,8 @@ if(CBOSTM_WITH_PYTHON)
   message(STATUS "cbostm: Python bindings on (CBOSTM_WITH_PYTHON, ${Python3_EXECUTABLE} ${Python3_VERSION})")
 elseif(_py_missing)
   message(STATUS "cbostm: Python bindings off (not found: ${_py_missing})")
+elseif(NOT _py_default)
+  message(STATUS "cbostm: Python bindings off (sanitizer build; -DCBOSTM_WITH_PYTHON=ON to build them)")
 else()
   message(STATUS "cbostm: Python bindings off (CBOSTM_WITH_PYTHON=OFF)")
 endif()
