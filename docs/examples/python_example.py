@@ -30,7 +30,7 @@ inspector = cbostm.Inspector(site, store)  # reads and checks the templates
 print(inspector)
 for obj in site.objects:
     print(f"  {obj.id} ({obj.model}): labels {obj.labels}, area {obj.size} m")
-for t in store.templates[:5]:
+for t in inspector.templates[:5]:
     print(f"  template {t.object}/{t.label}: {t.occupied} of {t.cells} cells occupied, from {t.source}")
 
 # %% 2. A frame as a numpy array

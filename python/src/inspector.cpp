@@ -23,12 +23,27 @@ namespace {
 
 using namespace py::literals;
 
-// The site and store are shared with the Python objects they came from; the lock keeps refresh()
-// away from inspections running in other Python threads (the GIL is released while they run).
+py::list template_list(const TemplateStore& store) {
+  py::list out;
+  for (const Template& t : store.all()) out.append(template_result(t));
+  return out;
+}
+
+// cbostm.TemplateStore: where a store is, and its templates as read by refresh(). An Inspector
+// reads the folder into a store of its own: a refresh that reloads a store frees the templates a
+// classifier points to, so no two Python objects may share one.
+struct PyTemplateStore {
+  PyTemplateStore(std::filesystem::path dir, TemplateStore::OnBadFile on_bad) : on_bad(on_bad), listing(dir, on_bad) {}
+  TemplateStore::OnBadFile on_bad;
+  TemplateStore listing;
+};
+
+// The site is shared with the Python Site it came from (nothing changes it); the lock keeps
+// refresh() away from inspections running in other Python threads (the GIL is released while they run).
 class PyInspector {
  public:
-  PyInspector(std::shared_ptr<const Site> site, std::shared_ptr<TemplateStore> store)
-      : site_(std::move(site)), store_(std::move(store)), inspector_(*site_, *store_) {}
+  PyInspector(std::shared_ptr<const Site> site, const std::filesystem::path& dir, TemplateStore::OnBadFile on_bad)
+      : site_(std::move(site)), store_(dir, on_bad), inspector_(*site_, store_) {}
 
   [[nodiscard]] py::list inspect(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
                                  const std::optional<std::string>& object) const {
@@ -51,19 +66,30 @@ class PyInspector {
     return inspector_.refresh();
   }
 
+  [[nodiscard]] py::list templates() const {
+    const std::shared_lock lock(mutex_);
+    return template_list(store_);
+  }
+
   std::shared_ptr<const Site> site_;
-  std::shared_ptr<TemplateStore> store_;
+  TemplateStore store_;
   Inspector inspector_;
 
  private:
   mutable std::shared_mutex mutex_;
 };
 
-// A TemplateStore, a folder, or None for templates/ beside the site file (as cboscan's default).
-std::shared_ptr<TemplateStore> store_arg(const py::handle& store, const Site& site) {
-  if (py::isinstance<TemplateStore>(store)) return store.cast<std::shared_ptr<TemplateStore>>();
-  if (store.is_none()) return std::make_shared<TemplateStore>(site.path.parent_path() / "templates");
-  return std::make_shared<TemplateStore>(store.cast<std::filesystem::path>());
+// An Inspector of `site` over a cbostm.TemplateStore, a folder, or None for templates/ beside the
+// site file (as cboscan's default).
+std::unique_ptr<PyInspector> make_inspector(const py::handle& site, const py::handle& store) {
+  std::shared_ptr<const Site> s = site_arg(site);
+  if (py::isinstance<PyTemplateStore>(store)) {
+    const auto& given = store.cast<const PyTemplateStore&>();
+    return std::make_unique<PyInspector>(s, given.listing.dir(), given.on_bad);
+  }
+  const std::filesystem::path dir =
+      store.is_none() ? s->path.parent_path() / "templates" : store.cast<std::filesystem::path>();
+  return std::make_unique<PyInspector>(s, dir, TemplateStore::OnBadFile::fail);
 }
 
 constexpr const char* kPoseDoc =
@@ -76,43 +102,46 @@ constexpr const char* kPoseDoc =
 }  // namespace
 
 void bind_inspector(py::module_& m) {
-  py::class_<TemplateStore, std::shared_ptr<TemplateStore>>(
-      m, "TemplateStore", "A folder of recorded templates (docs/templates.md), read when an Inspector is made from it.")
+  py::class_<PyTemplateStore, std::shared_ptr<PyTemplateStore>>(
+      m, "TemplateStore",
+      "A folder of recorded templates (docs/templates.md). An Inspector made from it reads the folder itself; "
+      "refresh(site) reads it here, to list the templates.")
       .def(py::init([](const std::filesystem::path& dir, bool skip_bad) {
-             return std::make_shared<TemplateStore>(
+             return std::make_shared<PyTemplateStore>(
                  dir, skip_bad ? TemplateStore::OnBadFile::skip : TemplateStore::OnBadFile::fail);
            }),
            py::arg("dir"), py::arg("skip_bad") = false,
            "The store in folder `dir` (missing or empty: no templates yet). skip_bad: refuse bad template files "
            "(listed in problems) instead of raising cbostm.Error.")
-      .def_property_readonly("dir", [](const TemplateStore& s) { return s.dir(); })
-      .def("refresh", &TemplateStore::refresh, py::arg("site"),
-           "Re-reads the folder against `site` if a file changed; True if it did.")
+      .def_property_readonly("dir", [](const PyTemplateStore& s) { return s.listing.dir(); })
+      .def(
+          "refresh", [](PyTemplateStore& s, const Site& site) { return s.listing.refresh(site); }, py::arg("site"),
+          "Reads the folder against `site` (again, if a file changed); True if it did. Raises cbostm.Error for a "
+          "template that does not fit the site, unless skip_bad.")
       .def_property_readonly(
-          "templates",
-          [](const TemplateStore& s) {
-            py::list out;
-            for (const Template& t : s.all()) out.append(template_result(t));
-            return out;
-          },
-          "The templates read so far (after refresh(), or an Inspector using the store), as cbostm.TemplateInfo.")
-      .def_property_readonly("problems", &TemplateStore::problems, "The files refused with skip_bad, and why.")
-      .def("__repr__", [](const TemplateStore& s) {
-        return "<cbostm.TemplateStore " + s.dir().string() + ": " + std::to_string(s.all().size()) + " templates>";
+          "templates", [](const PyTemplateStore& s) { return template_list(s.listing); },
+          "The templates refresh() read, as cbostm.TemplateInfo (empty before it).")
+      .def_property_readonly(
+          "problems", [](const PyTemplateStore& s) { return s.listing.problems(); },
+          "The files refused with skip_bad, and why.")
+      .def("__repr__", [](const PyTemplateStore& s) {
+        return "<cbostm.TemplateStore " + s.listing.dir().string() + ": " + std::to_string(s.listing.all().size()) +
+               " templates read>";
       });
 
   py::class_<PyInspector>(m, "Inspector",
                           "Classifies every object of a site in a frame against its templates: cboscan classify's "
                           "answers, from numpy arrays or files. inspect* may run in several threads at once.")
-      .def(py::init([](const py::object& site, const py::object& store) {
-             std::shared_ptr<const Site> s = site_arg(site);
-             return std::make_unique<PyInspector>(s, store_arg(store, *s));
-           }),
+      .def(py::init(
+               [](const py::object& site, const py::object& store) { return make_inspector(site, store); }),
            py::arg("site"), py::arg("store") = py::none(),
            "site: a cbostm.Site or a site file path. store: a cbostm.TemplateStore, a folder, or None for "
            "templates/ beside the site file. Raises cbostm.Error for a bad site or a template that does not fit it.")
       .def_property_readonly("site", [](const PyInspector& i) { return std::const_pointer_cast<Site>(i.site_); })
-      .def_property_readonly("store", [](const PyInspector& i) { return i.store_; })
+      .def_property_readonly(
+          "templates_dir", [](const PyInspector& i) { return i.store_.dir(); }, "The template store's folder.")
+      .def_property_readonly("templates", &PyInspector::templates,
+                             "The templates the inspector matches with, as cbostm.TemplateInfo.")
       .def_property_readonly("template_count", [](const PyInspector& i) { return i.inspector_.template_count(); })
       .def("refresh", &PyInspector::refresh, "Re-reads the template store if a file changed; True if it did.")
       .def(

@@ -78,3 +78,21 @@ def test_a_bad_frame_writes_nothing(sample, train_frames, tmp_path):
     with pytest.raises(cbostm.Error, match="ajar"):
         cbostm.record(site, "door_101", "ajar", train_frames, tmp_path / "t")
     assert not list((tmp_path / "t").rglob("*.yaml")) if (tmp_path / "t").exists() else True
+
+
+def test_inspectors_see_new_templates_after_refresh(sample, train_frames, tmp_path):
+    """Two inspectors over one TemplateStore: each reads the folder itself, so one refreshing (or
+    the store being refreshed) never pulls templates from under the other."""
+    site = cbostm.load_site(sample.site)
+    store = cbostm.TemplateStore(tmp_path / "t")
+    cbostm.record(site, "door_101", "closed", train_frames[:1], store.dir)
+    a, b = cbostm.Inspector(site, store), cbostm.Inspector(site, store)
+    assert a.template_count == b.template_count == 1 and store.templates == []
+    frame = next(f for f in sample.test_frames if "door_101" in f)
+    before = [r.to_json() for r in b.inspect_file(frame)]
+    cbostm.record(site, "door_101", "open_90", sorted((sample.root / "train/door_101/open_90").glob("*.pcd")), store.dir)
+    assert store.refresh(site) and a.refresh()
+    assert (a.template_count, b.template_count) == (1 + 2, 1)
+    assert [r.to_json() for r in b.inspect_file(frame)] == before
+    assert b.refresh() and [t.file for t in b.templates] == [t.file for t in a.templates]
+    assert sorted(t.label for t in store.templates) == ["closed", "open_90", "open_90"]
