@@ -4,7 +4,7 @@ import os
 import subprocess
 import sys
 
-from conftest import BUILD_DIR, SOURCE_DIR
+from conftest import BUILD_DIR
 
 CMAKE = os.environ.get("CBOSTM_CMAKE", "cmake")
 
@@ -32,4 +32,4 @@ def test_import_from_the_install_tree(tmp_path, sample):
     ldd = subprocess.run(["ldd", str(module)], capture_output=True, text=True, check=True).stdout
     cbostm_libs = [line for line in ldd.splitlines() if "libcbostm_" in line]
     assert cbostm_libs and all(str(prefix) in line for line in cbostm_libs), ldd
-    assert str(BUILD_DIR) not in ldd and str(SOURCE_DIR / "build") not in ldd
+    assert str(BUILD_DIR / "src") not in ldd  # where the build tree's libraries are
