@@ -1,5 +1,7 @@
 #include "depth_array.hpp"
 
+#include "points_array.hpp"
+
 #include <cbostm/io/depth_image.hpp>
 
 #include <fmt/core.h>
@@ -66,10 +68,7 @@ DepthCamera camera_arg(const py::handle& k, std::uint32_t width, std::uint32_t h
 
 Frame depth_arg(const py::handle& depth, const py::handle& intrinsics, std::optional<double> depth_scale,
                 const std::string& source) {
-  if (!py::isinstance<py::array>(depth))
-    throw py::type_error(fmt::format("depth: expected a numpy array H x W of uint16 or float32; got {}",
-                                     py::str(py::type::handle_of(depth).attr("__name__")).cast<std::string>()));
-  auto a = py::reinterpret_borrow<py::array>(depth);
+  py::array a = array_arg(depth, "depth");
   if (a.ndim() != 2)
     throw py::value_error(fmt::format("depth: shape {} is not H x W", py::str(a.attr("shape")).cast<std::string>()));
   const py::dtype dtype = a.dtype();

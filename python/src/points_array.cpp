@@ -72,11 +72,22 @@ PointsArray structured_points(const py::array& a) {
 
 }  // namespace
 
+py::array array_arg(const py::handle& obj, const char* what) {
+  if (py::isinstance<py::array>(obj)) return py::reinterpret_borrow<py::array>(obj);
+  const std::string type = py::str(py::type::handle_of(obj).attr("__name__")).cast<std::string>();
+  py::object a;
+  try {
+    a = py::module_::import("numpy").attr("asarray")(obj);
+  } catch (const py::error_already_set&) {
+    a = py::none();
+  }
+  if (a.is_none() || py::str(a.attr("dtype").attr("kind")).cast<std::string>() == "O")
+    throw py::type_error(fmt::format("{}: expected a numpy array; got {}", what, type));
+  return a;
+}
+
 PointsArray points_arg(const py::handle& points) {
-  if (!py::isinstance<py::array>(points))
-    throw py::type_error(fmt::format("points: expected a numpy array, N x 3 or H x W x 3 float32; got {}",
-                                     py::str(py::type::handle_of(points).attr("__name__")).cast<std::string>()));
-  PointsArray out{py::reinterpret_borrow<py::array>(points), {}, false};
+  PointsArray out{array_arg(points, "points"), {}, false};
   const py::dtype dtype = out.array.dtype();
   if (!dtype.attr("names").is_none()) return structured_points(out.array);
   if (dtype.kind() != 'f' || (dtype.itemsize() != 4 && dtype.itemsize() != 8))

@@ -25,4 +25,9 @@ struct PointsArray {
 // non-arrays, ValueError for other shapes.
 [[nodiscard]] PointsArray points_arg(const py::handle& points);
 
+// numpy.asarray(obj): an array as it is, anything else array-like (nested lists, an object with the
+// buffer protocol or __array__, such as Open3D's Vector3dVector) as numpy makes it, which may be a
+// copy. TypeError naming `what` for what numpy cannot make a numeric array of.
+[[nodiscard]] py::array array_arg(const py::handle& obj, const char* what);
+
 }  // namespace cbostm::python

@@ -99,6 +99,21 @@ def test_copied_inputs_give_the_same_answer(door):
     assert answers(inspector.inspect(swapped, W_T_S)) == want
 
 
+def test_array_likes_are_taken_as_numpy_takes_them(door):
+    """Nested lists, memoryviews, objects with __array__ (Open3D's Vector3dVector): numpy.asarray."""
+    inspector, points, W_T_S = door
+    finite = points.reshape(-1, 3)[np.isfinite(points.reshape(-1, 3)).all(axis=1)][:5000]
+    want = answers(inspector.inspect(finite, W_T_S))
+    assert answers(inspector.inspect(finite.tolist(), W_T_S)) == want  # float64, copied
+    assert answers(inspector.inspect(memoryview(finite), W_T_S)) == want  # float32 buffer, in place
+
+    class Points:
+        def __array__(self, dtype=None):
+            return finite
+
+    assert answers(inspector.inspect(Points(), W_T_S)) == want
+
+
 def test_unorganised_points(door):
     inspector, points, W_T_S = door
     cloud = points.reshape(-1, 3)
@@ -113,7 +128,7 @@ def test_unorganised_points(door):
 
 
 @pytest.mark.parametrize("bad", [np.zeros((10, 3), np.int32), np.zeros((10, 3), np.float16),
-                                 np.zeros((10, 3), np.complex64), [[0.0, 0.0, 1.0]]])
+                                 np.zeros((10, 3), np.complex64), "xyz", None, [[1.0, 2.0], [3.0]]])
 def test_bad_dtype_is_a_type_error(door, bad):
     inspector, _, W_T_S = door
     with pytest.raises(TypeError, match="points"):
