@@ -15,7 +15,7 @@ set_target_properties(_cbostm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CBOSTM_PYTHO
                       INSTALL_RPATH "$ORIGIN/${_py_to_lib}")
 
 # The pure-Python part, copied (configure_file re-runs when a source changes).
-set(_py_sources __init__.py results.py)
+set(_py_sources __init__.py results.py _cbostm.pyi py.typed)
 foreach(f ${_py_sources})
   configure_file(cbostm/${f} ${CBOSTM_PYTHON_PACKAGE_DIR}/${f} COPYONLY)
   list(APPEND _py_built ${CBOSTM_PYTHON_PACKAGE_DIR}/${f})

@@ -74,7 +74,8 @@ Frame depth_arg(const py::handle& depth, const py::handle& intrinsics, std::opti
   const py::dtype dtype = a.dtype();
   const bool u16 = dtype.kind() == 'u' && dtype.itemsize() == 2;
   if (!u16 && dtype.kind() != 'f')
-    throw py::type_error(fmt::format("depth: dtype {} is neither uint16 nor float32", py::str(static_cast<const py::handle&>(dtype)).cast<std::string>()));
+    throw py::type_error(fmt::format("depth: dtype {} is neither uint16 nor float32",
+                                     py::str(static_cast<const py::handle&>(dtype)).cast<std::string>()));
   // Rows read in place need their pixels next to one another, in the host's byte order.
   const auto item = static_cast<py::ssize_t>(u16 ? 2 : 4);
   const bool in_place = dtype.itemsize() == item && dtype.attr("isnative").cast<bool>() && a.strides(1) == item &&

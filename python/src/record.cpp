@@ -24,6 +24,10 @@ namespace {
 
 using namespace py::literals;
 
+void warn(const std::string& message) {
+  if (PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 1) != 0) throw py::error_already_set();
+}
+
 // One frame argument, a path or a numpy array of points, as a Frame with the sensor pose to use.
 std::pair<Frame, Eigen::Isometry3d> frame_arg(const py::handle& item, std::size_t index, const Site& site,
                                               const FrameFileOptions& file_options, const py::handle& W_T_S,
@@ -63,6 +67,9 @@ py::list record(const py::object& site_or_path, const std::string& object_id, co
   for (std::size_t i = 0; i < items.size(); ++i) {
     auto [frame, pose] = frame_arg(items[i], i, *site, file_options, W_T_S, robot, base_pose);
     recorded.push_back(record_template(frame, pose, object, label, robot.value_or(""), now));
+    if (recorded.back().points < object.min_area_points)  // as cboscan record warns
+      warn(fmt::format("{}: only {} points in the area of {} (min_area_points {})", frame.source,
+                       recorded.back().points, object.id, object.min_area_points));
     if (!reference) continue;
     crops.push_back(crop_to_area(frame, pose, object.area));
     if (crops.back().size() < 10)
@@ -70,6 +77,7 @@ py::list record(const py::object& site_or_path, const std::string& object_id, co
                               object.id));
   }
   TemplateBatch batch(store.dir());
+  for (const std::string& note : batch.recovered()) warn(note);  // what a dead recording left, repaired
   std::vector<std::filesystem::path> files;
   for (std::size_t i = 0; i < recorded.size(); ++i) {
     Template& t = recorded[i];

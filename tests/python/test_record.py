@@ -2,6 +2,7 @@
 them or none."""
 import re
 
+import numpy as np
 import pytest
 
 import cbostm
@@ -69,6 +70,13 @@ def test_recorded_templates_classify_as_the_cli(sample, tmp_path):
         assert [r.to_json() for r in a] == [r.to_json() for r in b]
         posed += sum(r.pose is not None for r in b)
     assert posed > 0
+
+
+def test_a_frame_that_barely_shows_the_object_warns(sample, tmp_path):
+    site = cbostm.load_site(sample.site)
+    with pytest.warns(UserWarning, match=r"array 0: only 0 points in the area of door_101 \(min_area_points 20\)"):
+        (t,) = cbostm.record(site, "door_101", "closed", np.zeros((5, 3), np.float32), tmp_path / "t")
+    assert t.points == 0 and t.occupied == 0
 
 
 def test_a_bad_frame_writes_nothing(sample, train_frames, tmp_path):
