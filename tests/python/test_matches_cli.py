@@ -3,7 +3,6 @@ the real office1 Kinect frame, from the file and from the same points as a numpy
 import json
 
 import numpy as np
-import pytest
 
 import cbostm
 from conftest import OFFICE1_SITE, assert_same, classify_json, cboscan, xyz_rpy
