@@ -32,6 +32,11 @@ class FrameData:
     stamp: Optional[float] = None
     intrinsics: Optional[Dict[str, float]] = None
 
+    def __repr__(self) -> str:
+        shape = " x ".join(map(str, self.points.shape))
+        return (f"FrameData({self.source!r}: points {shape} {self.points.dtype}, "
+                f"sensor at {np.round(self.W_T_S[:3, 3], 3).tolist()}, stamp={self.stamp}, intrinsics={self.intrinsics})")
+
 
 @dataclass(frozen=True, eq=False)
 class Pose:

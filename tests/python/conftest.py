@@ -79,7 +79,9 @@ class Sample:
 def sample(tmp_path_factory):
     root = tmp_path_factory.mktemp("sample")
     # 2 train and 2 test frames per object and label: every object, label and robot, in seconds.
-    cboscan("synth", "--out", root / "data", "--seed", 1, "--train", 2, "--test", 2)
+    # CBOSTM_SAMPLE_FRAMES=10,20 makes the README's whole sample dataset (minutes).
+    train, test = os.environ.get("CBOSTM_SAMPLE_FRAMES", "2,2").split(",")
+    cboscan("synth", "--out", root / "data", "--seed", 1, "--train", train, "--test", test)
     cboscan("eval", root / "data", "--out", root / "data/report")
     return Sample(root / "data")
 
