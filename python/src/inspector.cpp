@@ -23,12 +23,6 @@ namespace {
 
 using namespace py::literals;
 
-py::list template_list(const TemplateStore& store) {
-  py::list out;
-  for (const Template& t : store.all()) out.append(template_result(t));
-  return out;
-}
-
 // cbostm.TemplateStore: where a store is, and its templates as read by refresh(). An Inspector
 // reads the folder into a store of its own: a refresh that reloads a store frees the templates a
 // classifier points to, so no two Python objects may share one.
@@ -68,7 +62,7 @@ class PyInspector {
 
   [[nodiscard]] py::list templates() const {
     const std::shared_lock lock(mutex_);
-    return template_list(store_);
+    return list_of(store_.all(), template_result);
   }
 
   std::shared_ptr<const Site> site_;
@@ -119,7 +113,7 @@ void bind_inspector(py::module_& m) {
           "Reads the folder against `site` (again, if a file changed); True if it did. Raises cbostm.Error for a "
           "template that does not fit the site, unless skip_bad.")
       .def_property_readonly(
-          "templates", [](const PyTemplateStore& s) { return template_list(s.listing); },
+          "templates", [](const PyTemplateStore& s) { return list_of(s.listing.all(), template_result); },
           "The templates refresh() read, as cbostm.TemplateInfo (empty before it).")
       .def_property_readonly(
           "problems", [](const PyTemplateStore& s) { return s.listing.problems(); },

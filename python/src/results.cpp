@@ -64,9 +64,7 @@ py::object object_result(const ObjectInspection& o, std::string_view file) {
 }
 
 py::list object_results(const std::vector<ObjectInspection>& objects, std::string_view file) {
-  py::list out;
-  for (const ObjectInspection& o : objects) out.append(object_result(o, file));
-  return out;
+  return list_of(objects, [&](const ObjectInspection& o) { return object_result(o, file); });
 }
 
 py::object template_result(const Template& t) {
@@ -114,8 +112,7 @@ py::object alert_result(const MapAlert& a) {
 }
 
 py::object map_object_result(const MapObject& o) {
-  py::list alerts;
-  for (const MapAlert& a : o.open_alerts) alerts.append(alert_result(a));
+  const py::list alerts = list_of(o.open_alerts, alert_result);
   return result_class("MapObject")("id"_a = o.id, "model"_a = o.model, "area"_a = o.area,
                                    "expected_state"_a = none_if_empty(o.expected_state),
                                    "last"_a = o.last ? observation_result(*o.last) : py::object(py::none()),

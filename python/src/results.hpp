@@ -24,4 +24,12 @@ namespace py = pybind11;
 [[nodiscard]] py::object alert_result(const MapAlert& a);                                  // Alert
 [[nodiscard]] py::object map_object_result(const MapObject& o);                            // MapObject
 
+// A Python list of to_result(x) for each x of `items`.
+template <typename Items, typename ToResult>
+[[nodiscard]] py::list list_of(const Items& items, ToResult to_result) {
+  py::list out;
+  for (const auto& x : items) out.append(to_result(x));
+  return out;
+}
+
 }  // namespace cbostm::python

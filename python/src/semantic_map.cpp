@@ -26,27 +26,19 @@ void bind_semantic_map(py::module_& m) {
       .def_property_readonly("schema_version", &SemanticMap::schema_version)
       .def(
           "objects",
-          [](const SemanticMap& map) {
-            py::list out;
-            for (const MapObject& o : map.objects()) out.append(map_object_result(o));
-            return out;
-          },
+          [](const SemanticMap& map) { return list_of(map.objects(), map_object_result); },
           "Every object of the site with its last observation and open alerts, as cbostm.MapObject.")
       .def(
           "history",
           [](const SemanticMap& map, const std::string& object_id, std::size_t limit) {
-            py::list out;
-            for (const MapObservation& o : map.history(object_id, limit)) out.append(observation_result(o));
-            return out;
+            return list_of(map.history(object_id, limit), observation_result);
           },
           py::arg("object_id"), py::arg("limit") = 0,
           "The observations of one object, oldest first (limit > 0: only the newest `limit`), as cbostm.Observation.")
       .def(
           "alerts",
           [](const SemanticMap& map, bool open_only, const std::optional<std::string>& object_id) {
-            py::list out;
-            for (const MapAlert& a : map.alerts(open_only, object_id.value_or(""))) out.append(alert_result(a));
-            return out;
+            return list_of(map.alerts(open_only, object_id.value_or("")), alert_result);
           },
           py::arg("open_only") = false, py::arg("object_id") = py::none(),
           "The alerts, oldest first (only the open ones, only one object's), as cbostm.Alert.")

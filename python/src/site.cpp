@@ -26,19 +26,11 @@ void bind_site(py::module_& m) {
       .def_readonly("world_frame", &Site::world_frame, "The TF frame the areas and robot poses are in.")
       .def_property_readonly(
           "objects",
-          [](const Site& s) {
-            py::list out;
-            for (const ObjectSpec& o : s.objects) out.append(site_object_result(o));
-            return out;
-          },
+          [](const Site& s) { return list_of(s.objects, site_object_result); },
           "The objects, as cbostm.SiteObject, in the file's order.")
       .def_property_readonly(
           "robots",
-          [](const Site& s) {
-            py::list out;
-            for (const RobotSpec& r : s.robots) out.append(robot_result(r));
-            return out;
-          },
+          [](const Site& s) { return list_of(s.robots, robot_result); },
           "The robots, as cbostm.Robot.")
       .def(
           "object", [](const Site& s, const std::string& id) { return site_object_result(s.object(id)); },
