@@ -67,8 +67,9 @@ void bind_frame_file(py::module_& m) {
         py::arg("robot") = py::none(), py::arg("intrinsics") = py::none(), py::arg("depth_scale") = py::none(),
         py::arg("depth_convention") = "linear",
         "Reads a frame file as cboscan does (.pcd, .ply, or a depth image .png .tif .pgm with its camera: the "
-        "intrinsics file, else camera_info.yaml beside it, else robot's sensor in `site`, a cbostm.Site or a site file path) into a cbostm.FrameData: "
-        "points H x W x 3 (organised) or N x 3 float32, W_T_S (the file's sensor pose, 4x4), stamp, intrinsics.");
+        "intrinsics file, else camera_info.yaml beside it, else robot's sensor in `site`, a cbostm.Site or a site "
+        "file path) into a cbostm.FrameData: points H x W x 3 (organised) or N x 3 float32, W_T_S (the file's "
+        "sensor pose, 4x4), stamp, intrinsics. The points are the library's, handed over, not copied.");
 }
 
 }  // namespace cbostm::python

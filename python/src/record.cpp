@@ -106,8 +106,9 @@ void bind_record(py::module_& m) {
         py::arg("base_pose") = py::none(), py::arg("reference") = false, py::arg("intrinsics") = py::none(),
         py::arg("depth_scale") = py::none(), py::arg("depth_convention") = "linear",
         "Records templates of `object` labelled `label` (one of its labels) into the store `templates` (a folder; "
-        "None: templates/ beside the site file), as cboscan record does. site: a cbostm.Site or a site file path. frames: a frame file path, a numpy array "
-        "of points (N x 3 or H x W x 3, as Inspector.inspect reads them; copied), or a list of them. W_T_S, robot, "
+        "None: templates/ beside the site file), as cboscan record does. site: a cbostm.Site or a site file path. "
+        "frames: a frame file path, a numpy array of points (N x 3 or H x W x 3, as Inspector.inspect reads them; "
+        "copied), or a list of them. W_T_S, robot, "
         "base_pose: as for Inspector.inspect (files default to their own sensor pose, arrays to the world frame). "
         "reference: also keep the area's points beside each template for pose estimation. Every frame is read "
         "before anything is written, and the templates are stored all together or not at all. Returns the "

@@ -25,13 +25,10 @@ void bind_site(py::module_& m) {
       .def_property_readonly("path", [](const Site& s) { return s.path; }, "The site file.")
       .def_readonly("world_frame", &Site::world_frame, "The TF frame the areas and robot poses are in.")
       .def_property_readonly(
-          "objects",
-          [](const Site& s) { return list_of(s.objects, site_object_result); },
+          "objects", [](const Site& s) { return list_of(s.objects, site_object_result); },
           "The objects, as cbostm.SiteObject, in the file's order.")
       .def_property_readonly(
-          "robots",
-          [](const Site& s) { return list_of(s.robots, robot_result); },
-          "The robots, as cbostm.Robot.")
+          "robots", [](const Site& s) { return list_of(s.robots, robot_result); }, "The robots, as cbostm.Robot.")
       .def(
           "object", [](const Site& s, const std::string& id) { return site_object_result(s.object(id)); },
           py::arg("id"), "The object `id`; cbostm.Error listing the known ids for another.")
