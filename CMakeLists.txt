@@ -39,6 +39,8 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common io filters octree)
 # packages are installed.
 include(CbostmRos)
 include(CbostmRosNode)
+# Optional: the fleet's MQTT client (src/fleet), with libmosquitto.
+include(CbostmMqtt)
 
 # Installed binaries find cbostm's libraries without LD_LIBRARY_PATH.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -9,7 +9,9 @@
 #   synth    the simulator                                                    zlib private
 #   peers    ESF + nearest neighbour, PointNet                                PCL features, libtorch private
 #   bag      frames and their TF out of ROS 1 bags              rosbag_storage, tf2 private (optional)
-# Dependencies point one way: core <- io <- match <- pose <- inspect <- map, eval <- peers; io <- bag.
+#   fleet    robots' outboxes to a central map through MQTT               libmosquitto private (optional)
+# Dependencies point one way: core <- io <- match <- pose <- inspect <- map, eval <- peers; io <- bag;
+# map <- fleet.
 # cbostm::cbostm is all of them. Public headers need Eigen and the standard library only.
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/include/cbostm/version.hpp @ONLY)
 
@@ -52,6 +54,7 @@ add_subdirectory(map)
 add_subdirectory(synth)
 add_subdirectory(peers)
 add_subdirectory(bag)
+add_subdirectory(fleet)
 
 # The umbrella: every component.
 add_library(cbostm INTERFACE)

@@ -140,12 +140,13 @@ std::vector<Prediction> map_predictions(const SemanticMap& map) {
 
 std::string map_export(const SemanticMap& map, MapExportFormat format) {
   if (format == MapExportFormat::csv) {
-    // The columns of write_predictions_csv, streamed: a long run's map holds many observations.
-    std::string s = "file,object,model,truth,predicted,score\n";
+    // The columns of write_predictions_csv, streamed: a long run's map holds many observations. Then
+    // the robot (cboscan metrics reads columns by name and passes over it).
+    std::string s = "file,object,model,truth,predicted,score,robot\n";
     map.for_each_observation([&](const MapObservation& o) {
       if (o.truth.empty()) return;
-      s += fmt::format("{},{},{},{},{},{:.6f}\n", csv_field(o.frame), csv_field(o.object_id), csv_field(o.model),
-                       csv_field(o.truth), csv_field(o.label), o.score);
+      s += fmt::format("{},{},{},{},{},{:.6f},{}\n", csv_field(o.frame), csv_field(o.object_id), csv_field(o.model),
+                       csv_field(o.truth), csv_field(o.label), o.score, csv_field(o.robot));
     });
     return s;
   }
@@ -160,6 +161,17 @@ void write_map_export(const SemanticMap& map, MapExportFormat format, const std:
 std::string map_object_json(const MapObject& o) { return map_detail::to_json(object_doc(o)); }
 std::string map_alert_json(const MapAlert& a) { return map_detail::to_json(alert_doc(a)); }
 std::string map_observation_json(const MapObservation& o) { return map_detail::to_json(observation_doc(o)); }
+
+std::string site_alert_json(const SiteAlert& a) {
+  Doc d = Doc::map();
+  d.set("object", a.object_id).set("kind", a.kind).set("raised", a.raised).set("raised_time", iso8601_utc(a.raised));
+  d.set("cleared", a.cleared ? Doc(*a.cleared) : Doc());
+  d.set("cleared_time", a.cleared ? Doc(iso8601_utc(*a.cleared)) : Doc());
+  Doc robots = Doc::list();
+  for (const auto& r : a.robots) robots.add(r);
+  d.set("robots", robots).set("alerts", ids(a.alerts)).set("detail", a.detail);
+  return map_detail::to_json(d);
+}
 
 std::string alert_event_json(const AlertEvent& e, const std::string& model, const std::string& frame) {
   Doc d = Doc::map();

@@ -103,7 +103,62 @@ ALTER TABLE observations ADD COLUMN hidden_share REAL;
 ALTER TABLE observations ADD COLUMN blocker_depth REAL;
 )sql";
 
-constexpr std::array<const char*, 4> kMigrations = {kV1, kV2, kV3, kV4};
+// Version 5: the fleet (docs/fleet.md). `source` names the robot a row of a central map came from
+// ('' = this map's own patrol), so frames are unique per source, key and stamp (the table is
+// rebuilt: SQLite cannot drop a UNIQUE constraint). A robot's map gets its outbox (one message per
+// committed frame, `seq` never reused) and its settings; a central map the last seq merged per
+// robot, the robot's observation ids its alerts cite, and the messages it refused.
+constexpr const char* kV5 = R"sql(
+CREATE TABLE frames_v5 (
+  id INTEGER PRIMARY KEY,
+  path TEXT NOT NULL,
+  stamp REAL NOT NULL,
+  robot TEXT NOT NULL DEFAULT '',
+  status TEXT NOT NULL CHECK (status IN ('ok', 'skipped')),
+  reason TEXT NOT NULL DEFAULT '',
+  source TEXT NOT NULL DEFAULT '',
+  UNIQUE (source, path, stamp)
+);
+INSERT INTO frames_v5 (id, path, stamp, robot, status, reason) SELECT id, path, stamp, robot, status, reason FROM frames;
+DROP TABLE frames;
+ALTER TABLE frames_v5 RENAME TO frames;
+ALTER TABLE alerts ADD COLUMN source TEXT NOT NULL DEFAULT '';
+CREATE TABLE settings (
+  name TEXT PRIMARY KEY,
+  value TEXT NOT NULL
+);
+CREATE TABLE outbox (
+  seq INTEGER PRIMARY KEY AUTOINCREMENT,
+  frame_id INTEGER NOT NULL REFERENCES frames(id),
+  body TEXT NOT NULL
+);
+CREATE TABLE fleet_robots (
+  robot TEXT PRIMARY KEY,
+  map_id TEXT NOT NULL DEFAULT '',
+  last_seq INTEGER NOT NULL,
+  merged INTEGER NOT NULL DEFAULT 0,
+  updated REAL NOT NULL
+);
+CREATE TABLE fleet_observations (
+  source TEXT NOT NULL,
+  remote_id INTEGER NOT NULL,
+  observation_id INTEGER NOT NULL REFERENCES observations(id),
+  PRIMARY KEY (source, remote_id)
+);
+CREATE TABLE fleet_rejected (
+  id INTEGER PRIMARY KEY,
+  first_received REAL NOT NULL,
+  last_received REAL NOT NULL,
+  topic TEXT NOT NULL,
+  robot TEXT NOT NULL DEFAULT '',
+  seq INTEGER NOT NULL DEFAULT 0,
+  reason TEXT NOT NULL,
+  count INTEGER NOT NULL DEFAULT 1,
+  UNIQUE (topic, robot, seq, reason)
+);
+)sql";
+
+constexpr std::array<const char*, 5> kMigrations = {kV1, kV2, kV3, kV4, kV5};
 
 }  // namespace
 
@@ -115,6 +170,9 @@ int user_version(sqlite3* db, const std::filesystem::path& file) {
 }
 
 void migrate(sqlite3* db, const std::filesystem::path& file) {
+  // Rebuilding a table others refer to (version 5) needs the foreign keys off, which SQLite only
+  // allows outside a transaction; they are checked before the commit instead.
+  exec(db, file, "PRAGMA foreign_keys = OFF");
   exec(db, file, "BEGIN IMMEDIATE");
   try {
     const int from = user_version(db, file);
@@ -131,11 +189,17 @@ void migrate(sqlite3* db, const std::filesystem::path& file) {
       exec(db, file, kMigrations[static_cast<std::size_t>(v)]);
       exec(db, file, fmt::format("PRAGMA user_version = {}", v + 1).c_str());
     }
+    Statement dangling(db, file, "PRAGMA foreign_key_check");
+    if (dangling.step())
+      throw Error(fmt::format("{}: migration would leave a row of {} pointing at nothing", file.string(),
+                              dangling.text(0)));
     exec(db, file, "COMMIT");
   } catch (...) {
     sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    exec(db, file, "PRAGMA foreign_keys = ON");
     throw;
   }
+  exec(db, file, "PRAGMA foreign_keys = ON");
 }
 
 }  // namespace cbostm::map_detail

@@ -45,7 +45,7 @@ std::string reference_attempt_subject(const std::filesystem::path& reference) {
 
 PatrolRunner::PatrolRunner(const Site& site, TemplateStore& store, SemanticMap& map, PatrolConfig config)
     : site_(site), store_(store), map_(map), config_(std::move(config)), detector_(site, config_.clock),
-      inspector_(site, store) {
+      inspector_(site, store), outbox_(map.outbox_enabled()) {
   map_.transaction([&] { map_.sync_objects(site_); });
   restore_tracks();
   load_references();
@@ -114,7 +114,8 @@ PatrolOutcome PatrolRunner::skip_key(const std::string& key, double stamp, const
   f.reason = reason;
   map_.transaction([&] {
     map_.end_attempt(frame_attempt_subject(key, stamp));
-    (void)map_.add_frame(f);
+    const std::int64_t frame_id = map_.add_frame(f);
+    if (outbox_) (void)map_.queue_frame_message(frame_id, {});
   });
   return out;
 }
@@ -258,6 +259,7 @@ PatrolOutcome PatrolRunner::inspect_and_record(const FrameView& frame, const Eig
         }
         map_.save_track(c.object_id, detector_.track(c.object_id));
       }
+      if (outbox_) (void)map_.queue_frame_message(frame_id, out.events);
     });
   } catch (...) {
     // The detector ran ahead of a transaction that did not commit: take its tracks back from the map.

@@ -1,6 +1,6 @@
 #include <cbostm/map/semantic_map.hpp>
 
-#include "map/map_lock.hpp"
+#include "map/map_db.hpp"
 #include "map/map_schema.hpp"
 #include "map/sqlite_util.hpp"
 
@@ -22,12 +22,6 @@ namespace cbostm {
 
 using map_detail::exec;
 using map_detail::Statement;
-
-struct SemanticMap::Db {
-  std::optional<map_detail::WriterLock> lock;  // released after the connection is closed
-  sqlite3* conn = nullptr;
-  ~Db() { sqlite3_close_v2(conn); }
-};
 
 namespace {
 
@@ -287,7 +281,8 @@ std::int64_t SemanticMap::apply(const AlertEvent& e) {
     id = sqlite3_last_insert_rowid(db_->conn);
   } else {
     Statement find(db_->conn, path_,
-                   "SELECT id FROM alerts WHERE object_id = ?1 AND kind = ?2 AND cleared IS NULL ORDER BY id DESC LIMIT 1");
+                   "SELECT id FROM alerts WHERE object_id = ?1 AND kind = ?2 AND cleared IS NULL AND source = '' ORDER BY id "
+                   "DESC LIMIT 1");
     find.bind(1, e.object_id).bind(2, std::string(to_string(e.kind)));
     if (!find.step())
       throw Error(fmt::format("{}: no open {} alert of {} to clear", path_.string(), to_string(e.kind), e.object_id));
@@ -353,7 +348,7 @@ void SemanticMap::end_attempt(const std::string& subject) {
 }
 
 bool SemanticMap::has_frame(const std::string& path, double stamp) const {
-  Statement s(db_->conn, path_, "SELECT 1 FROM frames WHERE path = ?1 AND stamp = ?2");
+  Statement s(db_->conn, path_, "SELECT 1 FROM frames WHERE source = '' AND path = ?1 AND stamp = ?2");
   s.bind(1, path).bind(2, stamp);
   return s.step();
 }

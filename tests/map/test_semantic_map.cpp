@@ -320,7 +320,7 @@ TEST_F(Map, ExportsParseAndCarryTheCurrentState) {
   EXPECT_EQ(preds[0].truth, "present");
   EXPECT_EQ(preds[0].predicted, "missing");
   const std::string csv = cbostm::map_export(map, cbostm::MapExportFormat::csv);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "file,object,model,truth,predicted,score");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "file,object,model,truth,predicted,score,robot");
   EXPECT_THROW((void)cbostm::map_export_format_from_string("xml"), cbostm::Error);
   EXPECT_EQ(cbostm::iso8601_utc(1767614400.25), "2026-01-05T12:00:00.250Z");
 }

@@ -13,6 +13,8 @@ add_executable(cboscan
   cli_common.cpp
   bag_input.cpp
   bag_command.cpp
+  broker_options.cpp
+  fleet_command.cpp
 )
 target_link_libraries(cboscan PRIVATE cbostm::cbostm CLI11::CLI11 fmt::fmt)
 cbostm_target_options(cboscan)

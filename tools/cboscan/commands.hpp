@@ -14,5 +14,6 @@ void add_patrol_command(CLI::App& app);
 void add_map_command(CLI::App& app);
 void add_peers_command(CLI::App& app);
 void add_bag_command(CLI::App& app);
+void add_fleet_command(CLI::App& app);
 
 }  // namespace cboscan

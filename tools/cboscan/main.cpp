@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   cboscan::add_map_command(app);
   cboscan::add_peers_command(app);
   cboscan::add_bag_command(app);
+  cboscan::add_fleet_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -6,6 +6,7 @@
 #include <cbostm/map/semantic_map.hpp>
 
 #include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <memory>
 
@@ -16,6 +17,7 @@ struct MapOptions {
   std::string map;
   bool json = false;
   bool open = false;
+  bool per_robot = false;
   std::string object;
   std::size_t limit = 0;
   std::string format = "json";
@@ -81,8 +83,28 @@ void history(const MapOptions& o) {
   }
 }
 
+// A central map's site-wide view: one alert per object and kind however many robots saw it.
+void site_alerts(const MapOptions& o, const cbostm::SemanticMap& map) {
+  for (const auto& a : cbostm::site_alerts(map.alerts(false, o.object))) {
+    if (o.open && a.cleared) continue;
+    if (o.json) {
+      fmt::print("{}\n", cbostm::site_alert_json(a));
+      continue;
+    }
+    fmt::print("{:<20} {:<16} raised {}", a.object_id, a.kind, when(a.raised));
+    if (a.cleared) fmt::print("  cleared {}", when(*a.cleared));
+    else fmt::print("  OPEN");
+    fmt::print("  by {} ({} alert{})  {}\n", fmt::join(a.robots, ","), a.alerts.size(), a.alerts.size() == 1 ? "" : "s",
+               a.detail);
+  }
+}
+
 void alerts(const MapOptions& o) {
   const cbostm::SemanticMap map(o.map, cbostm::SemanticMap::Access::read_only);
+  if (!o.per_robot && !map.fleet_robots().empty()) {
+    site_alerts(o, map);
+    return;
+  }
   for (const auto& a : map.alerts(o.open, o.object)) {
     if (o.json) {
       fmt::print("{}\n", cbostm::map_alert_json(a));
@@ -131,6 +153,8 @@ void add_map_command(CLI::App& app) {
   a->add_flag("--open", o->open, "Only alerts not yet cleared");
   a->add_option("--object", o->object, "Only this object's alerts");
   a->add_flag("--json", o->json, "One JSON object per line and alert");
+  a->add_flag("--per-robot", o->per_robot,
+              "A central map (cboscan fleet serve): each robot's alerts, not the site-wide view that merges them");
   a->callback([o] { alerts(*o); });
 
   CLI::App* e = with_map(cmd->add_subcommand("export", "The map as a file: json or yaml, or csv predictions for metrics"), *o);

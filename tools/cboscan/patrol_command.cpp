@@ -1,12 +1,14 @@
 // cboscan patrol: classify each frame of a patrol as it comes, keep the semantic map, and print the
 // alerts it raises and clears as JSON lines (docs/patrol.md).
 #include "bag_input.hpp"
+#include "broker_options.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
 #include <cbostm/bag/bag_frames.hpp>
 #include <cbostm/map/bag_truth.hpp>
 #include <cbostm/core/error.hpp>
+#include <cbostm/fleet/fleet_publisher.hpp>
 #include <cbostm/map/map_export.hpp>
 #include <cbostm/map/patrol_runner.hpp>
 
@@ -38,6 +40,10 @@ struct PatrolOptions {
   std::string on_alert;
   bool quiet = false;
   BagInputOptions bag;
+  std::string publish;  // mqtt://HOST:PORT: send the map's outbox to the fleet (docs/fleet.md)
+  double publish_wait = 10.0;
+  double ack_timeout = 3.0;
+  BrokerCli fleet;
 };
 
 std::atomic<bool> g_stop{false};
@@ -51,6 +57,11 @@ int parse_utc_offset(const std::string& s) {
   const int minutes = std::stoi(m[2]) * 60 + (m[3].matched ? std::stoi(m[3]) : 0);
   if (minutes > 14 * 60) throw cbostm::Error(fmt::format("--utc-offset: '{}' is beyond 14 hours", s));
   return m[1] == "-" ? -minutes : minutes;
+}
+
+std::string link_state(const cbostm::PublisherStatus& p) {
+  if (p.connected) return "connected, no acknowledgement yet";
+  return "not connected" + (p.last_error.empty() ? std::string() : ": " + cbostm::one_line(p.last_error));
 }
 
 struct Totals {
@@ -213,6 +224,20 @@ void run(const PatrolOptions& o) {
   if (!o.robot.empty()) (void)site.robot(o.robot);
   cbostm::TemplateStore store(templates_dir(o.templates, site), cbostm::TemplateStore::OnBadFile::skip);
   cbostm::SemanticMap map(o.map);
+  std::unique_ptr<cbostm::FleetPublisher> publisher;
+  if (!o.publish.empty()) {
+    if (o.robot.empty()) throw cbostm::Error("patrol: --publish needs --robot: the name the central map knows this robot by");
+    if (!cbostm::mqtt_available())
+      throw cbostm::Error("patrol: --publish: this cbostm was built without MQTT (libmosquitto); see docs/fleet.md");
+    map.enable_outbox();  // from now on, for good: each frame committed queues its message
+    cbostm::PublisherConfig pc;
+    pc.broker = o.fleet.broker;
+    pc.broker.url = o.publish;
+    pc.robot = o.robot;
+    pc.topic_prefix = topic_prefix(o.fleet, o.site);
+    pc.ack_timeout = o.ack_timeout;
+    publisher = std::make_unique<cbostm::FleetPublisher>(pc, o.map);
+  }
   cbostm::PatrolConfig config;
   config.default_robot = o.robot;
   if (!o.utc_offset.empty()) config.clock.utc_offset_minutes = parse_utc_offset(o.utc_offset);
@@ -254,6 +279,15 @@ void run(const PatrolOptions& o) {
     }
   }
   if (!o.watch.empty() && !g_stop) watch(o, loop);
+  if (publisher) {
+    // What is not acknowledged stays in the outbox and goes with the next run.
+    const std::size_t waiting = publisher->wait_drained(g_stop ? 0.0 : o.publish_wait);
+    const cbostm::PublisherStatus p = publisher->status();
+    if (!o.quiet || waiting > 0)
+      fmt::print(stderr, "cboscan: patrol: fleet: {} sent ({} go-backs), acknowledged up to seq {}, {} still waiting{}\n",
+                 p.published, p.resends, p.acked, waiting,
+                 waiting == 0 ? "" : fmt::format(" (they go with the next run; {})", link_state(p)));
+  }
   const Totals& t = loop.totals();
   if (!o.quiet)
     fmt::print(stderr,
@@ -297,6 +331,18 @@ void add_patrol_command(CLI::App& app) {
   cmd->add_option("--on-alert", o->on_alert, "Shell command run for each alert event, with its JSON line on stdin");
   cmd->add_flag("--quiet", o->quiet, "Log only skipped frames and refused templates");
   o->bag.add_to(*cmd);
+  cmd->add_option("--publish", o->publish,
+                  "Send each frame's observations and alerts to the fleet's broker, mqtt://HOST:PORT or mqtts:// "
+                  "(needs --robot; docs/fleet.md)");
+  cmd->add_option("--publish-wait", o->publish_wait,
+                  "With --publish, at the end: seconds to wait for the server's acknowledgements")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 86400.0));
+  cmd->add_option("--ack-timeout", o->ack_timeout,
+                  "With --publish: seconds without an acknowledgement before unacknowledged messages are sent again")
+      ->capture_default_str()
+      ->check(CLI::Range(0.05, 3600.0));
+  add_broker_options(*cmd, o->fleet);
   cmd->callback([o] { run(*o); });
 }
 

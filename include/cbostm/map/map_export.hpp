@@ -5,6 +5,7 @@
 #include <cbostm/map/anomaly.hpp>
 #include <cbostm/eval/metrics.hpp>
 #include <cbostm/map/semantic_map.hpp>
+#include <cbostm/map/site_alerts.hpp>
 
 #include <filesystem>
 #include <string>
@@ -29,6 +30,7 @@ void write_map_export(const SemanticMap& map, MapExportFormat format, const std:
 [[nodiscard]] std::string map_object_json(const MapObject& o);
 [[nodiscard]] std::string map_alert_json(const MapAlert& a);
 [[nodiscard]] std::string map_observation_json(const MapObservation& o);
+[[nodiscard]] std::string site_alert_json(const SiteAlert& a);
 [[nodiscard]] std::string alert_event_json(const AlertEvent& e, const std::string& model, const std::string& frame);
 
 // "2025-12-12T12:00:00.000Z" for seconds since the epoch.

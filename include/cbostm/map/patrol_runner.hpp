@@ -8,7 +8,8 @@
 // reach kMaxAttempts (the process died on it that often: a reader crash, the OOM killer) is
 // recorded as refused and the run goes on, and the same for a template's reference cloud. Memory
 // does not grow with the run: the only state kept is one track per object (and one pose estimator
-// per reference file). Used by `cboscan patrol` (docs/patrol.md).
+// per reference file). With the map's outbox enabled, each frame's transaction also queues its
+// fleet message. Used by `cboscan patrol` (docs/patrol.md).
 #include <cbostm/inspector.hpp>
 #include <cbostm/map/anomaly.hpp>
 #include <cbostm/map/patrol_input.hpp>
@@ -103,6 +104,7 @@ class PatrolRunner {
   PatrolConfig config_;
   AnomalyDetector detector_;
   Inspector inspector_;
+  bool outbox_;  // the map sends its frames to the fleet: each commit queues its message (docs/fleet.md)
   std::set<std::string> references_seen_;  // attempt subjects (reference version + object) loaded or refused
 };
 

@@ -75,6 +75,32 @@ struct MapObject {
   std::vector<MapAlert> open_alerts;
 };
 
+// One message of a robot's outbox (docs/fleet.md): a committed frame with its observations and
+// alert events, as the body of a fleet message. `seq` counts up per map and is never reused.
+struct OutboxMessage {
+  std::int64_t seq = 0;
+  std::string body;
+};
+
+// What a central map made of one fleet message (merge_fleet_message).
+struct FleetMerge {
+  enum class Status { merged, duplicate, out_of_order, rejected };
+  Status status = Status::rejected;
+  std::string robot;
+  std::int64_t seq = 0;
+  std::int64_t last_seq = 0;  // the robot's highest contiguous seq merged: what to acknowledge
+  std::string reason;         // why rejected or out of order
+};
+[[nodiscard]] const char* to_string(FleetMerge::Status s);
+
+// A robot a central map has merged messages from.
+struct FleetRobot {
+  std::string robot;
+  std::int64_t last_seq = 0;
+  std::int64_t merged = 0;
+  double updated = 0.0;  // [s since the Unix epoch] of its last merge
+};
+
 struct MapCounts {
   std::size_t frames = 0;   // processed
   std::size_t skipped = 0;  // refused, with a reason
@@ -85,7 +111,7 @@ struct MapCounts {
 
 class SemanticMap {
  public:
-  static constexpr int kSchemaVersion = 4;
+  static constexpr int kSchemaVersion = 5;
   enum class Access { read_write, read_only };
 
   // Opens (read_write: creates) the database and migrates it to kSchemaVersion. Throws
@@ -121,6 +147,23 @@ class SemanticMap {
   [[nodiscard]] int attempts(const std::string& subject) const;
   void begin_attempt(const std::string& subject);
   void end_attempt(const std::string& subject);
+
+  // The fleet, robot side (docs/fleet.md). Once enabled (recorded in the map, so for good), every
+  // frame the patrol commits queues one outbox message in the same transaction.
+  void enable_outbox();
+  [[nodiscard]] bool outbox_enabled() const;
+  // The id the outbox's messages carry: a new map (seq from 1 again) is a new id for the server.
+  [[nodiscard]] std::string map_id() const;
+  // Queues frame `frame_id` as committed, with `events`; call it inside the frame's transaction.
+  std::int64_t queue_frame_message(std::int64_t frame_id, const std::vector<AlertEvent>& events);
+
+  // The fleet, central side: merges one message received on `topic` (robot `topic_robot`) in one
+  // transaction, or refuses it (recorded in fleet_rejected, never merged). Only the robot's next
+  // seq is merged; `site` (may be null: any robot and object) names the robots and objects known.
+  FleetMerge merge_fleet_message(const std::string& topic, const std::string& topic_robot, const std::string& payload,
+                                 const Site* site);
+  [[nodiscard]] std::vector<FleetRobot> fleet_robots() const;
+  [[nodiscard]] std::size_t fleet_rejected() const;  // messages refused, counting each time
 
   [[nodiscard]] bool has_frame(const std::string& path, double stamp) const;
   [[nodiscard]] std::map<std::string, ObjectTrack> load_tracks() const;

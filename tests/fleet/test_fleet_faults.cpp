@@ -1,0 +1,259 @@
+// The fleet end to end: three robots patrol (cboscan patrol --publish, child processes) into their
+// own maps and a server (cboscan fleet serve) merges them into a central map through a real
+// Mosquitto on 127.0.0.1, while the link fails as a site's does (a fault proxy of our own, or the
+// broker stopped) and processes are killed. After each case the central map holds exactly the
+// union of the robots' maps, compared row by row; the counts are printed.
+#include <cbostm/map/semantic_map.hpp>
+#include <cbostm/map/site_alerts.hpp>
+#include <cbostm/match/site.hpp>
+
+#include "fault_proxy.hpp"
+#include "fleet_rows.hpp"
+#include "mosquitto_broker.hpp"
+#include "../map/patrol_scene.hpp"
+#include "run_command.hpp"
+#include "temp_dir.hpp"
+
+#include <fmt/core.h>
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <sys/wait.h>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace {
+
+using cbostm::test::FaultPlan;
+using cbostm::test::FaultProxy;
+using cbostm::test::run_command;
+using cbostm::test::spawn;
+using cbostm::test::TempDir;
+
+const std::string kCboscan = CBOSTM_CBOSCAN;
+const std::vector<std::string> kRobots = {"r1", "r2", "r3"};
+constexpr int kVisits = 48;  // 4 h of patrol per robot, one frame each 5 min: ext_1 goes missing at +2 h
+
+void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(s * 1000))); }
+
+// Waits for a child for up to `seconds`; kills it if it is still there. Its exit status, or -1.
+int wait_child(int pid, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(seconds * 1000));
+  int status = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    sleep_s(0.02);
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  ADD_FAILURE() << "child " << pid << " still running after " << seconds << " s: killed";
+  return -1;
+}
+
+class Fleet : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    data_ = new TempDir;
+    std::string site = cbostm::test::kPatrolSite;
+    site.insert(site.find("objects:"), "  r3: { sensor: { xyz: [0.1, 0.0, 1.0], rpy: [-90, 0, -90] } }\n");
+    data_->write("site.yaml", site);
+    cbostm::test::record_patrol_templates(cbostm::load_site(*data_ / "site.yaml"), *data_ / "templates", 4);
+    // Each robot its own patrol of the same site; their times interleave and r3's run earlier.
+    const double shift[] = {0.0, 37.0, -290.0};
+    for (std::size_t i = 0; i < kRobots.size(); ++i) {
+      auto visits = cbostm::test::patrol_timeline(kVisits);
+      for (auto& v : visits) {
+        v.robot = kRobots[i];
+        v.stamp += shift[i];
+      }
+      cbostm::test::write_patrol_stream(*data_ / ("stream_" + kRobots[i]), visits);
+    }
+  }
+  static void TearDownTestSuite() { delete data_; }
+
+  std::filesystem::path map_of(const std::string& robot) const { return dir_ / (robot + ".db"); }
+  std::filesystem::path central() const { return dir_ / "central.db"; }
+
+  std::string patrol(const std::string& robot, const std::string& url, double wait = 20) const {
+    return fmt::format("{} patrol --quiet --site {} --templates {} --map {} --robot {} --utc-offset +00:00 --publish {} "
+                       "--ack-timeout 1 --publish-wait {} {}",
+                       kCboscan, (*data_ / "site.yaml").string(), (*data_ / "templates").string(),
+                       map_of(robot).string(), robot, url, wait, (*data_ / ("stream_" + robot)).string());
+  }
+  int start_robot(const std::string& robot, const std::string& url) const {
+    return spawn(patrol(robot, url) + " > /dev/null 2>> " + (dir_ / (robot + ".log")).string());
+  }
+  int start_server(const std::string& url) const {
+    return spawn(fmt::format("{} fleet serve --broker {} --map {} --site {} 2>> {}", kCboscan, url, central().string(),
+                             (*data_ / "site.yaml").string(), (dir_ / "serve.log").string()));
+  }
+  static void stop_server(int pid) {
+    ::kill(pid, SIGTERM);
+    EXPECT_EQ(wait_child(pid, 10), 0);
+  }
+
+  static std::size_t waiting(const std::filesystem::path& map) {
+    const std::string n = cbostm::test::one(map, "SELECT count(*) FROM outbox");
+    return n.empty() ? 0 : std::stoul(n);
+  }
+  // A patrol run again on the same inputs observes nothing twice and sends what was still waiting.
+  void drain(const std::string& url) const {
+    for (const auto& r : kRobots)
+      for (int run = 0; run < 4 && waiting(map_of(r)) > 0; ++run) {
+        const auto res = run_command(patrol(r, url, 15));
+        EXPECT_EQ(res.exit_code, 0) << res.err;
+      }
+  }
+
+  // The central map holds exactly the union of the robots' maps.
+  void expect_union(const std::string& name) const {
+    std::vector<std::filesystem::path> maps;
+    for (const auto& r : kRobots) {
+      maps.push_back(map_of(r));
+      EXPECT_EQ(waiting(map_of(r)), 0u) << r << ": messages never acknowledged";
+    }
+    const auto want = cbostm::test::union_of(maps);
+    const auto got = cbostm::test::map_rows(central());
+    EXPECT_EQ(got.frames, want.frames);
+    EXPECT_EQ(got.observations, want.observations);
+    EXPECT_EQ(got.alerts, want.alerts);
+    EXPECT_EQ(got.evidence, want.evidence);
+    EXPECT_EQ(want.frames.size(), kRobots.size() * kVisits) << "every robot's every frame";
+    EXPECT_GE(want.alerts.size(), kRobots.size()) << "ext_1 missing, seen by each robot";
+    EXPECT_EQ(cbostm::test::one(central(), "SELECT count(*) FROM fleet_rejected"), "0");
+    const std::string serve_log = slurp(dir_ / "serve.log");
+    std::cout << fmt::format("[fleet] {}: robots' maps / central map: frames {}/{}, observations {}/{}, alerts {}/{}, "
+                             "alert evidence {}/{}; server: {}\n",
+                             name, want.frames.size(), got.frames.size(), want.observations.size(),
+                             got.observations.size(), want.alerts.size(), got.alerts.size(), want.evidence.size(),
+                             got.evidence.size(), last_summary(serve_log));
+  }
+
+  static std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return {std::istreambuf_iterator<char>(in), {}};
+  }
+  // The servers' "N messages merged, D duplicates, ..." lines, one per run of it.
+  static std::string last_summary(const std::string& log) {
+    std::string out;
+    std::istringstream in(log);
+    for (std::string line; std::getline(in, line);)
+      if (const auto at = line.find(" duplicates, "); at != std::string::npos)
+        out += (out.empty() ? "" : " | ") + line.substr(16, line.find(';') - 16);
+    return out;
+  }
+
+  void run_all(const std::string& robot_url, const std::string& server_url) {
+    const int server = start_server(server_url);
+    std::vector<int> robots;
+    for (const auto& r : kRobots) robots.push_back(start_robot(r, robot_url));
+    for (const int p : robots) EXPECT_EQ(wait_child(p, 90), 0);
+    drain(robot_url);
+    stop_server(server);
+  }
+
+  static TempDir* data_;
+  TempDir dir_;
+  cbostm::test::MosquittoBroker broker_{dir_.path()};
+};
+TempDir* Fleet::data_ = nullptr;
+
+TEST_F(Fleet, ThreeRobotsInterleavedOutOfOrderGiveOneSiteWideAlert) {
+  // r1 straight to the broker, r2 through a slow link, r3 through one that cuts half its
+  // connections: their messages arrive interleaved and late, and r3's stamps are the earliest.
+  FaultProxy slow(broker_.port(), {false, 0.0, 0, 0.2, 1});
+  FaultProxy cutting(broker_.port(), {false, 0.5, 4000, 0.0, 2});
+  const int server = start_server(broker_.url());
+  const std::vector<std::pair<std::string, std::string>> robots = {
+      {"r3", cutting.url()}, {"r2", slow.url()}, {"r1", broker_.url()}};
+  std::vector<int> pids;
+  for (const auto& [r, url] : robots) pids.push_back(start_robot(r, url));
+  for (const int p : pids) EXPECT_EQ(wait_child(p, 90), 0);
+  for (const auto& [r, url] : robots)
+    for (int run = 0; run < 4 && waiting(map_of(r)) > 0; ++run) (void)run_command(patrol(r, url, 15));
+  stop_server(server);
+  expect_union("three robots interleaved, out of order");
+  const cbostm::SemanticMap map(central(), cbostm::SemanticMap::Access::read_only);
+  const auto all = map.alerts();
+  const auto site = cbostm::site_alerts(all);
+  std::size_t missing = 0;
+  for (const auto& a : site)
+    if (a.object_id == "ext_1" && a.kind == "missing") {
+      ++missing;
+      EXPECT_EQ(a.robots.size(), 3u) << "one alert, not three";
+    }
+  EXPECT_EQ(missing, 1u);
+  std::cout << fmt::format("[fleet] site-wide view: {} alerts of the robots are {} site alerts; the proxy cut {} of {} "
+                           "connections\n",
+                           all.size(), site.size(), cutting.cuts(), cutting.accepted());
+  const auto shown = run_command(kCboscan + " map alerts --map " + central().string());
+  EXPECT_EQ(shown.exit_code, 0) << shown.err;
+  EXPECT_NE(shown.out.find("(3 alerts)"), std::string::npos) << shown.out;
+}
+
+TEST_F(Fleet, BrokerDownForPartOfTheRun) {
+  broker_.stop();
+  const int server = start_server(broker_.url());
+  std::vector<int> robots;
+  for (const auto& r : kRobots) robots.push_back(start_robot(r, broker_.url()));
+  sleep_s(2.5);  // the robots patrol on, their outboxes grow
+  broker_.start();
+  for (const int p : robots) EXPECT_EQ(wait_child(p, 90), 0);
+  drain(broker_.url());
+  stop_server(server);
+  expect_union("broker down for the first 2.5 s");
+}
+
+TEST_F(Fleet, ThirtyPercentOfConnectionsCutMidMessage) {
+  // Robots and server both through links that cut 30 % of their connections after 1..20000 bytes.
+  FaultProxy robots(broker_.port(), {false, 0.3, 20000, 0.0, 3});
+  FaultProxy server(broker_.port(), {false, 0.3, 20000, 0.0, 4});
+  run_all(robots.url(), server.url());
+  expect_union("30 % of connections cut mid-message");
+  std::cout << fmt::format("[fleet] cuts: robots' link {} of {} connections, server's {} of {}\n", robots.cuts(),
+                           robots.accepted(), server.cuts(), server.accepted());
+  EXPECT_GT(robots.cuts() + server.cuts(), 0u);
+}
+
+TEST_F(Fleet, LongLatency) {
+  // 1.5 s each way against a 1 s ack timeout (minutes of latency against a timeout of a minute, scaled
+  // down): every window is sent again before its ack can come; the server drops the copies.
+  FaultProxy slow(broker_.port(), {false, 0.0, 0, 1.5, 5});
+  run_all(slow.url(), broker_.url());
+  expect_union("1.5 s latency each way");
+}
+
+TEST_F(Fleet, RobotKilledMidSend) {
+  const int server = start_server(broker_.url());
+  const int victim = start_robot("r1", broker_.url());
+  std::vector<int> others = {start_robot("r2", broker_.url()), start_robot("r3", broker_.url())};
+  sleep_s(1.5);
+  ::kill(victim, SIGKILL);
+  ::waitpid(victim, nullptr, 0);
+  const auto before = waiting(map_of("r1"));
+  for (const int p : others) EXPECT_EQ(wait_child(p, 90), 0);
+  drain(broker_.url());  // r1 patrols again: the rest of its frames, and what was waiting
+  stop_server(server);
+  std::cout << fmt::format("[fleet] r1 killed with {} messages waiting in its outbox\n", before);
+  expect_union("robot SIGKILL mid-send, run again");
+}
+
+TEST_F(Fleet, ServerKilledMidMerge) {
+  int server = start_server(broker_.url());
+  std::vector<int> robots;
+  for (const auto& r : kRobots) robots.push_back(start_robot(r, broker_.url()));
+  for (int kill = 0; kill < 3; ++kill) {
+    sleep_s(0.8);
+    ::kill(server, SIGKILL);
+    ::waitpid(server, nullptr, 0);
+    sleep_s(0.3);
+    server = start_server(broker_.url());  // the same client id: the broker kept its messages
+  }
+  for (const int p : robots) EXPECT_EQ(wait_child(p, 90), 0);
+  drain(broker_.url());
+  stop_server(server);
+  expect_union("server SIGKILL mid-merge three times");
+}
+
+}  // namespace
