@@ -15,6 +15,7 @@
 #include "temp_dir.hpp"
 
 #include <fmt/core.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -93,10 +94,11 @@ class Fleet : public ::testing::Test {
     EXPECT_EQ(wait_child(pid, 10), 0);
   }
 
-  static std::size_t waiting(const std::filesystem::path& map) {
-    const std::string n = cbostm::test::one(map, "SELECT count(*) FROM outbox");
+  static std::size_t count(const std::filesystem::path& map, const std::string& table) {
+    const std::string n = cbostm::test::one(map, "SELECT count(*) FROM " + table);
     return n.empty() ? 0 : std::stoul(n);
   }
+  static std::size_t waiting(const std::filesystem::path& map) { return count(map, "outbox"); }
   // A patrol run again on the same inputs observes nothing twice and sends what was still waiting.
   void drain(const std::string& url) const {
     for (const auto& r : kRobots)
@@ -206,9 +208,10 @@ TEST_F(Fleet, BrokerDownForPartOfTheRun) {
 }
 
 TEST_F(Fleet, ThirtyPercentOfConnectionsCutMidMessage) {
-  // Robots and server both through links that cut 30 % of their connections after 1..20000 bytes.
-  FaultProxy robots(broker_.port(), {false, 0.3, 20000, 0.0, 3});
-  FaultProxy server(broker_.port(), {false, 0.3, 20000, 0.0, 4});
+  // Robots and server both through links that cut 30 % of their connections after 1..3000 bytes
+  // (a frame's message is about 350): mid-message, mostly.
+  FaultProxy robots(broker_.port(), {false, 0.3, 3000, 0.0, 3});
+  FaultProxy server(broker_.port(), {false, 0.3, 3000, 0.0, 4});
   run_all(robots.url(), server.url());
   expect_union("30 % of connections cut mid-message");
   std::cout << fmt::format("[fleet] cuts: robots' link {} of {} connections, server's {} of {}\n", robots.cuts(),
@@ -243,16 +246,25 @@ TEST_F(Fleet, ServerKilledMidMerge) {
   int server = start_server(broker_.url());
   std::vector<int> robots;
   for (const auto& r : kRobots) robots.push_back(start_robot(r, broker_.url()));
-  for (int kill = 0; kill < 3; ++kill) {
-    sleep_s(0.8);
+  std::vector<std::string> at;
+  for (int kill = 1; kill <= 3; ++kill) {
+    // Killed while it merges: once the central map holds another 30 frames.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    std::size_t frames = 0;
+    while (std::chrono::steady_clock::now() < deadline &&
+           (frames = count(central(), "frames")) < 30u * kill)
+      sleep_s(0.01);
+    at.push_back(std::to_string(frames));
     ::kill(server, SIGKILL);
     ::waitpid(server, nullptr, 0);
     sleep_s(0.3);
     server = start_server(broker_.url());  // the same client id: the broker kept its messages
   }
+  sleep_s(0.5);
   for (const int p : robots) EXPECT_EQ(wait_child(p, 90), 0);
   drain(broker_.url());
   stop_server(server);
+  std::cout << fmt::format("[fleet] server killed with {} frames in the central map\n", fmt::join(at, ", then "));
   expect_union("server SIGKILL mid-merge three times");
 }
 

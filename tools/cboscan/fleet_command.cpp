@@ -32,6 +32,9 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_fleet_signal(int) { g_stop = true; }
 
 void serve(const FleetOptions& o) {
+  // First: a stop asked for while the map opens still ends in the summary.
+  std::signal(SIGINT, on_fleet_signal);
+  std::signal(SIGTERM, on_fleet_signal);
   if (!cbostm::mqtt_available())
     throw cbostm::Error("fleet serve: this cbostm was built without MQTT (libmosquitto); see docs/fleet.md");
   std::optional<cbostm::Site> site;
@@ -48,8 +51,6 @@ void serve(const FleetOptions& o) {
   cbostm::FleetServer server(config, central, site ? &*site : nullptr, [&](const std::string& line) {
     fmt::print(stderr, "cboscan: fleet: {}\n", cbostm::one_line(line));
   });
-  std::signal(SIGINT, on_fleet_signal);
-  std::signal(SIGTERM, on_fleet_signal);
   const auto t0 = std::chrono::steady_clock::now();
   const cbostm::ServerTotals t = server.run(g_stop);
   const auto c = central.counts();
