@@ -20,3 +20,11 @@ if(octomap_FOUND)
 else()
   message(STATUS "OctoMap not found: pipeline_bench without BM_octomap_insert_frame (tools/install-deps.sh)")
 endif()
+
+# fleet_load (not a Google Benchmark: a load generator against a running broker and server):
+# robots per `cboscan fleet serve`, docs/fleet.md#scale. Needs libmosquitto.
+if(CBOSTM_WITH_MQTT)
+  add_executable(fleet_load fleet_load.cpp)
+  target_link_libraries(fleet_load PRIVATE cbostm::fleet cbostm_mosquitto CLI11::CLI11 fmt::fmt)
+  cbostm_target_options(fleet_load)
+endif()

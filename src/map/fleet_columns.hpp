@@ -11,7 +11,7 @@ struct FleetColumn {
   const char* column;
   const char* key;
   ColumnType type;
-  bool nullable = false;  // NULL is sent as an absent key; absent text is ''
+  bool nullable = false;  // NULL is sent as an absent key; absent text is '', an absent integer 0
 };
 
 // An observation's frame_id, stamp and robot are its frame's.

@@ -64,6 +64,7 @@ void bind_columns(Statement& s, int first, const YAML::Node& n, const std::array
     const YAML::Node v = n[col.key];
     if (!v.IsDefined() || v.IsNull()) {
       if (col.type == ColumnType::text) s.bind(p, std::string());
+      else if (col.type == ColumnType::integer) s.bind(p, std::int64_t{0});
       else if (col.nullable) s.bind_null(p);
       else throw Refused(fmt::format("'{}' missing", col.key));
       continue;

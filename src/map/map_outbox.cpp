@@ -31,7 +31,7 @@ std::string quoted(const std::string& s) {
 // Doubles as the shortest text that reads back to the same bits: the central map's rows equal the robot's.
 std::string number(double v) { return fmt::format("{}", v); }
 
-// `"key":value` for each column of `row` from column `first` on; '' and NULL are left out.
+// `"key":value` for each column of `row` from column `first` on; '', 0 (integers) and NULL are left out.
 template <std::size_t N>
 std::string fields(const Statement& row, int first, const std::array<map_detail::FleetColumn, N>& columns) {
   std::string out;
@@ -46,7 +46,10 @@ std::string fields(const Statement& row, int first, const std::array<map_detail:
         value = quoted(row.text(c));
         break;
       case ColumnType::real: value = number(row.real(c)); break;
-      case ColumnType::integer: value = fmt::format("{}", row.int64(c)); break;
+      case ColumnType::integer:
+        if (row.int64(c) == 0) continue;
+        value = fmt::format("{}", row.int64(c));
+        break;
     }
     out += fmt::format("{}\"{}\":{}", out.empty() ? "" : ",", col.key, value);
   }

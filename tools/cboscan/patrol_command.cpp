@@ -10,6 +10,7 @@
 #include <cbostm/core/error.hpp>
 #include <cbostm/fleet/fleet_publisher.hpp>
 #include <cbostm/map/map_export.hpp>
+#include <cbostm/map/map_outbox.hpp>
 #include <cbostm/map/patrol_runner.hpp>
 
 #include <fmt/core.h>
@@ -281,8 +282,10 @@ void run(const PatrolOptions& o) {
   if (!o.watch.empty() && !g_stop) watch(o, loop);
   if (publisher) {
     // What is not acknowledged stays in the outbox and goes with the next run.
-    const std::size_t waiting = publisher->wait_drained(g_stop ? 0.0 : o.publish_wait);
+    (void)publisher->wait_drained(g_stop ? 0.0 : o.publish_wait);
     const cbostm::PublisherStatus p = publisher->status();
+    publisher.reset();
+    const std::size_t waiting = cbostm::MapOutbox(o.map).size();  // as it is now, not as last seen
     if (!o.quiet || waiting > 0)
       fmt::print(stderr, "cboscan: patrol: fleet: {} sent ({} go-backs), acknowledged up to seq {}, {} still waiting{}\n",
                  p.published, p.resends, p.acked, waiting,
