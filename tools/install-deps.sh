@@ -15,6 +15,7 @@ packages=(
   librosbag-storage-dev libsensor-msgs-dev libgeometry-msgs-dev libtf2-dev libtf2-msgs-dev
   libtf2-ros-dev ros-core-dev ros-core
   libstd-msgs-dev libdiagnostic-msgs-dev libvisualization-msgs-dev  # what cbostm_node publishes (docs/ros.md)
+  libmosquitto-dev mosquitto openssl  # the fleet's MQTT client and the broker its tests start (docs/fleet.md)
 )
 # --with-peers: libtorch for the PointNet peer (docs/peers.md), and an optimised BLAS, without
 # which libtorch falls back to the reference BLAS and trains several times slower.

@@ -41,8 +41,10 @@ bool wait_for_port(int port, double seconds) {
   return false;
 }
 
-MosquittoBroker::MosquittoBroker(const std::filesystem::path& dir) : dir_(dir), port_(free_port()) {
-  std::ofstream(dir_ / "mosquitto.conf") << "listener " << port_ << " 127.0.0.1\nallow_anonymous true\n"
+MosquittoBroker::MosquittoBroker(const std::filesystem::path& dir, const std::string& security)
+    : dir_(dir), port_(free_port()) {
+  std::ofstream(dir_ / "mosquitto.conf") << "listener " << port_ << " 127.0.0.1\n"
+                                         << (security.empty() ? "allow_anonymous true\n" : security)
                                          << "persistence false\nmax_queued_messages 100000\n";
   start();
 }

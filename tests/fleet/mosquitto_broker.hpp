@@ -12,7 +12,9 @@ namespace cbostm::test {
 
 class MosquittoBroker {
  public:
-  explicit MosquittoBroker(const std::filesystem::path& dir);
+  // `security`: the config lines of a broker a site would run (TLS files, password_file,
+  // allow_anonymous false); empty: anonymous, plain TCP.
+  explicit MosquittoBroker(const std::filesystem::path& dir, const std::string& security = "");
   ~MosquittoBroker();
   MosquittoBroker(const MosquittoBroker&) = delete;
   MosquittoBroker& operator=(const MosquittoBroker&) = delete;

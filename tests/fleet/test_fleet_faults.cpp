@@ -3,6 +3,7 @@
 // Mosquitto on 127.0.0.1, while the link fails as a site's does (a fault proxy of our own, or the
 // broker stopped) and processes are killed. After each case the central map holds exactly the
 // union of the robots' maps, compared row by row; the counts are printed.
+#include <cbostm/core/error.hpp>
 #include <cbostm/map/semantic_map.hpp>
 #include <cbostm/map/site_alerts.hpp>
 #include <cbostm/match/site.hpp>
@@ -266,6 +267,49 @@ TEST_F(Fleet, ServerKilledMidMerge) {
   stop_server(server);
   std::cout << fmt::format("[fleet] server killed with {} frames in the central map\n", fmt::join(at, ", then "));
   expect_union("server SIGKILL mid-merge three times");
+}
+
+}  // namespace
+
+namespace {
+
+// A broker as a site runs it: TLS with a certificate of a CA made here by openssl, and a password.
+TEST_F(Fleet, TlsAndPasswordAsOnASite) {
+  const auto tls = dir_ / "tls";
+  std::filesystem::create_directories(tls);
+  const std::string d = tls.string();
+  const auto made = run_command(fmt::format(
+      "cd {} && openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj /CN=cbostm-test-ca -keyout ca.key -out ca.crt && "
+      "openssl req -newkey rsa:2048 -nodes -subj /CN=127.0.0.1 -addext subjectAltName=IP:127.0.0.1 -keyout server.key "
+      "-out server.csr && openssl x509 -req -in server.csr -CA ca.crt -CAkey ca.key -CAcreateserial -days 2 "
+      "-copy_extensions copy -out server.crt && chmod 644 server.key && printf 's3cret\\n' > password && "
+      "touch passwd && mosquitto_passwd -b passwd robot s3cret && chmod 644 passwd",
+      d));
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  cbostm::test::MosquittoBroker site(
+      tls, fmt::format("cafile {0}/ca.crt\ncertfile {0}/server.crt\nkeyfile {0}/server.key\nallow_anonymous false\n"
+                       "password_file {0}/passwd\n",
+                       d));
+  const std::string url = "mqtts://127.0.0.1:" + std::to_string(site.port());
+  const std::string login = fmt::format(" --tls-ca {0}/ca.crt --username robot --password-file {0}/password", d);
+  const int server = spawn(fmt::format("{} fleet serve --broker {} --map {} --site {}{} 2>> {}", kCboscan, url,
+                                       central().string(), (*data_ / "site.yaml").string(), login,
+                                       (dir_ / "serve.log").string()));
+  // Without the password the broker refuses the robot: it patrols on, and its messages wait.
+  const std::string plain = patrol("r1", url, 2) + " --tls-ca " + d + "/ca.crt";
+  const auto refused = run_command(plain);
+  EXPECT_EQ(refused.exit_code, 0) << refused.err;
+  EXPECT_NE(refused.err.find(std::to_string(kVisits) + " still waiting"), std::string::npos) << refused.err;
+  const auto r = run_command(patrol("r1", url) + login);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(waiting(map_of("r1")), 0u) << r.err;
+  stop_server(server);
+  const auto want = cbostm::test::map_rows(map_of("r1")), got = cbostm::test::map_rows(central());
+  EXPECT_EQ(got, want);
+  std::cout << fmt::format("[fleet] TLS + password: frames {}/{}, observations {}/{}, alerts {}/{}; refused without "
+                           "the password: {}\n",
+                           want.frames.size(), got.frames.size(), want.observations.size(), got.observations.size(),
+                           want.alerts.size(), got.alerts.size(), cbostm::one_line(refused.err));
 }
 
 }  // namespace
