@@ -5,13 +5,12 @@
 #   pose     pose estimator, references, the object's pose and opening
 #   inspect  the one-frame API: frame + sensor pose in, every object's answer out
 #   map      anomaly rules, semantic map, patrol loop                         SQLite private
+#   fleet    (map <- fleet) robots' outboxes to a central map through MQTT    libmosquitto private (optional)
 #   eval     metrics, reports, the evaluation protocol
 #   synth    the simulator                                                    zlib private
 #   peers    ESF + nearest neighbour, PointNet                                PCL features, libtorch private
 #   bag      frames and their TF out of ROS 1 bags              rosbag_storage, tf2 private (optional)
-#   fleet    robots' outboxes to a central map through MQTT               libmosquitto private (optional)
-# Dependencies point one way: core <- io <- match <- pose <- inspect <- map, eval <- peers; io <- bag;
-# map <- fleet.
+# Dependencies point one way: core <- io <- match <- pose <- inspect <- map, eval <- peers; io <- bag.
 # cbostm::cbostm is all of them. Public headers need Eigen and the standard library only.
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/include/cbostm/version.hpp @ONLY)
 

@@ -3,6 +3,7 @@
 
 #include <cbostm/core/error.hpp>
 #include <cbostm/map/map_export.hpp>
+#include <cbostm/map/site_alerts.hpp>
 #include <cbostm/map/semantic_map.hpp>
 
 #include <fmt/core.h>
@@ -42,9 +43,17 @@ void show(const MapOptions& o) {
   }
   fmt::print("{:<20} {:<13} {:<12} {:<12} {:>6}  {:<21} {:<6} {}\n", "object", "model", "state", "label", "score",
              "last seen (UTC)", "robot", "open alerts");
+  const bool central = !map.fleet_robots().empty();
   for (const auto& obj : objects) {
     std::string alerts;
-    for (const auto& a : obj.open_alerts) alerts += (alerts.empty() ? "" : ", ") + a.kind + " since " + when(a.raised);
+    if (central) {
+      // Several robots' open alerts of one kind are one alert of the site.
+      for (const auto& a : cbostm::site_alerts(obj.open_alerts))
+        alerts += fmt::format("{}{} since {} by {}", alerts.empty() ? "" : ", ", a.kind, when(a.raised),
+                              fmt::join(a.robots, ","));
+    } else {
+      for (const auto& a : obj.open_alerts) alerts += (alerts.empty() ? "" : ", ") + a.kind + " since " + when(a.raised);
+    }
     if (!obj.last) {
       fmt::print("{:<20} {:<13} {:<12} {:<12} {:>6}  {:<21} {:<6} {}\n", obj.id, obj.model, "-", "-", "-", "never", "-",
                  alerts.empty() ? "-" : alerts);

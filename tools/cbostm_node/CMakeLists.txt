@@ -3,7 +3,7 @@ add_executable(cbostm_node main.cpp inspection_node.cpp area_markers.cpp node_co
 # ROS 1's message headers do not compile as C++20 (std::allocator<void>::rebind) and cbostm's need
 # it: the files that include ROS are C++17 and see the library only through node_core.hpp.
 set_source_files_properties(main.cpp inspection_node.cpp area_markers.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
-target_link_libraries(cbostm_node PRIVATE cbostm::inspect cbostm::map cbostm::bag fmt::fmt PkgConfig::CBOSTM_ROS_NODE)
+target_link_libraries(cbostm_node PRIVATE cbostm::inspect cbostm::map cbostm::bag cbostm::fleet fmt::fmt PkgConfig::CBOSTM_ROS_NODE)
 # ROS's headers are not ours to keep warning-free.
 get_target_property(ros_includes PkgConfig::CBOSTM_ROS_NODE INTERFACE_INCLUDE_DIRECTORIES)
 if(ros_includes)

@@ -83,6 +83,14 @@ NodeConfig read_config(const ros::NodeHandle& pnh) {
   c.queue_size = std::max(1, pnh.param("queue_size", c.queue_size));
   c.reload_period = pnh.param("reload_period", c.reload_period);
   if (int minutes = 0; pnh.getParam("utc_offset_minutes", minutes)) c.utc_offset_minutes = minutes;
+  c.fleet.url = pnh.param<std::string>("publish", "");
+  c.fleet.tls_ca = pnh.param<std::string>("tls_ca", "");
+  c.fleet.tls_cert = pnh.param<std::string>("tls_cert", "");
+  c.fleet.tls_key = pnh.param<std::string>("tls_key", "");
+  c.fleet.username = pnh.param<std::string>("username", "");
+  c.fleet.password_file = pnh.param<std::string>("password_file", "");
+  c.fleet.client_id = pnh.param<std::string>("mqtt_client_id", "");
+  c.topic_prefix = pnh.param<std::string>("topic_prefix", "");
   return c;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cbostm/core/error.hpp>
 #include <cbostm/core/frame_view.hpp>
+#include <cbostm/fleet/fleet_publisher.hpp>
 #include <cbostm/inspector.hpp>
 #include <cbostm/map/map_export.hpp>
 #include <cbostm/map/patrol_runner.hpp>
@@ -71,11 +72,22 @@ struct NodeCore::State {
   NodeConfig config;
   std::string world_frame;
   cbostm::SemanticMap map;
+  std::unique_ptr<cbostm::FleetPublisher> publisher;  // with ~publish; stops before the map closes
   std::unique_ptr<Pipeline> pipeline;
   std::map<std::string, ObjectStatus> last;  // per object, as last seen
   cbostm::ReadLimits limits = cbostm::ReadLimits::from_environment();
 
-  explicit State(NodeConfig c) : config(std::move(c)), map(open_map(config.map)) {}
+  explicit State(NodeConfig c) : config(std::move(c)), map(open_map(config.map)) {
+    if (config.fleet.url.empty()) return;
+    if (config.robot.empty()) throw cbostm::Error("~publish needs ~robot: the name the central map knows this robot by");
+    map.enable_outbox();  // before the runner: each frame it commits queues its message
+    cbostm::PublisherConfig pc;
+    pc.broker = config.fleet;
+    pc.robot = config.robot;
+    pc.topic_prefix = config.topic_prefix.empty() ? cbostm::default_topic_prefix(config.site.stem().string())
+                                                  : config.topic_prefix;
+    publisher = std::make_unique<cbostm::FleetPublisher>(pc, config.map);
+  }
 
   static const std::filesystem::path& open_map(const std::filesystem::path& p) {
     if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());

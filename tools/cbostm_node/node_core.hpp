@@ -4,6 +4,7 @@
 // translation unit because ROS 1's message headers compile only as C++17 and cbostm's as C++20:
 // this header needs the standard library and Eigen alone, and builds as either.
 #include <cbostm/bag/ros_messages.hpp>
+#include <cbostm/fleet/broker.hpp>
 
 #include <Eigen/Geometry>
 
@@ -29,6 +30,10 @@ struct NodeConfig {
   int queue_size = 2;               // ~queue_size: frames waiting; older ones are dropped
   double reload_period = 2.0;       // ~reload_period [s]: how often the site and templates are re-read
   std::optional<int> utc_offset_minutes;  // ~utc_offset_minutes, for `during` windows; unset: TZ
+  // ~publish (the broker's url; empty: none), ~tls_ca, ~tls_cert, ~tls_key, ~username,
+  // ~password_file, ~mqtt_client_id: the map's frames also go to the fleet (docs/fleet.md).
+  cbostm::BrokerOptions fleet;
+  std::string topic_prefix;  // ~topic_prefix; empty: cbostm/v1/<the site file's name>
 };
 
 // A sensor_msgs/PointCloud2's fields and bytes, not owned.
