@@ -296,7 +296,7 @@ TEST_F(Map, ExportsParseAndCarryTheCurrentState) {
   (void)frame(map, 2000, "missing", {event(AlertEvent::Type::raised, 2000)});
 
   const std::string json = cbostm::map_export(map, cbostm::MapExportFormat::json);
-  for (const char* key : {"\"schema_version\":4", "\"objects\":[", "\"open_alerts\":[{", "\"kind\":\"missing\"",
+  for (const char* key : {"\"schema_version\":5", "\"objects\":[", "\"open_alerts\":[{", "\"kind\":\"missing\"",
                           "\"last_seen_by\":\"r1\"", "\"state\":\"missing\""})
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
 

@@ -221,15 +221,17 @@ void watch(const PatrolOptions& o, Loop& loop) {
 
 void run(const PatrolOptions& o) {
   if (o.inputs.empty() && o.watch.empty()) throw cbostm::Error("patrol: give INPUT frames or directories, or --watch DIR");
+  if (!o.publish.empty()) {  // before the map is touched
+    if (o.robot.empty()) throw cbostm::Error("patrol: --publish needs --robot: the name the central map knows this robot by");
+    if (!cbostm::mqtt_available())
+      throw cbostm::Error("patrol: --publish: this cbostm was built without MQTT (libmosquitto); see docs/fleet.md");
+  }
   const cbostm::Site site = cbostm::load_site(o.site);
   if (!o.robot.empty()) (void)site.robot(o.robot);
   cbostm::TemplateStore store(templates_dir(o.templates, site), cbostm::TemplateStore::OnBadFile::skip);
   cbostm::SemanticMap map(o.map);
   std::unique_ptr<cbostm::FleetPublisher> publisher;
   if (!o.publish.empty()) {
-    if (o.robot.empty()) throw cbostm::Error("patrol: --publish needs --robot: the name the central map knows this robot by");
-    if (!cbostm::mqtt_available())
-      throw cbostm::Error("patrol: --publish: this cbostm was built without MQTT (libmosquitto); see docs/fleet.md");
     map.enable_outbox();  // from now on, for good: each frame committed queues its message
     cbostm::PublisherConfig pc;
     pc.broker = o.fleet.broker;
