@@ -171,6 +171,11 @@ TEST_F(FleetMap, BadInputIsRefusedCountedAndNeverMerged) {
   }
   std::string unknown_object = good;
   unknown_object.replace(unknown_object.find("\"o\":\"ext_1\""), 11, "\"o\":\"ext_9\"");
+  std::string nan_score = good;
+  const auto sc = nan_score.find("\"sc\":") + 5;
+  nan_score.replace(sc, nan_score.find(',', sc) - sc, ".nan");
+  std::string binary;
+  for (int i = 0; i < 512; ++i) binary += static_cast<char>((i * 37) & 0xff);
   std::string v2 = good;
   v2.replace(0, 6, "{\"v\":2");
   const std::vector<std::pair<std::string, std::string>> bad = {
@@ -183,11 +188,14 @@ TEST_F(FleetMap, BadInputIsRefusedCountedAndNeverMerged) {
       {"no frame", "{\"v\":1,\"robot\":\"r1\",\"map\":\"x\",\"seq\":1,\"base\":1}"},
       {"seq not a number", "{\"v\":1,\"robot\":\"r1\",\"map\":\"x\",\"seq\":\"one\",\"base\":1,\"f\":{}}"},
       {"deep", std::string(5000, '[')},
+      {"a score that is not finite", nan_score},
+      {"binary", binary},
   };
   for (const auto& [what, payload] : bad) {
     const auto r = central.merge_fleet_message("cbostm/v1/site/r1/frames", "r1", payload, &site_);
     EXPECT_EQ(r.status, FleetMerge::Status::rejected) << what;
     EXPECT_FALSE(r.reason.empty()) << what;
+    for (const char c : r.reason) EXPECT_TRUE(c >= 0x20 && c <= 0x7e) << what << ": the reason is one printable line";
   }
   // A robot the site does not know, and a robot on another robot's topic.
   std::string r7 = good;
