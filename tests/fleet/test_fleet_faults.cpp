@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <csignal>
 #include <sys/wait.h>
 #include <fstream>
@@ -209,14 +210,28 @@ TEST_F(Fleet, BrokerDownForPartOfTheRun) {
 }
 
 TEST_F(Fleet, ThirtyPercentOfConnectionsCutMidMessage) {
-  // Robots and server both through links that cut 30 % of their connections after 1..3000 bytes
-  // (a frame's message is about 350): mid-message, mostly.
-  FaultProxy robots(broker_.port(), {false, 0.3, 3000, 0.0, 3});
-  FaultProxy server(broker_.port(), {false, 0.3, 3000, 0.0, 4});
+  // Robots and server both through links that cut 30 % of their connections after 1..1000 bytes
+  // (a frame's message is about 350): mid-message, mostly. The robots' link also drops every
+  // connection every 0.4 s (a robot roaming between access points), so that they make many.
+  const FaultPlan plan{false, 0.3, 1000, 0.0, 3};
+  FaultProxy robots(broker_.port(), plan);
+  FaultProxy server(broker_.port(), {false, 0.3, 1000, 0.0, 4});
+  std::atomic<bool> done{false};
+  std::thread roaming([&] {
+    while (!done) {
+      sleep_s(0.35);
+      robots.set_plan({true, plan.cut_share, plan.cut_after_max, 0.0, plan.seed});
+      sleep_s(0.05);
+      robots.set_plan(plan);
+    }
+  });
   run_all(robots.url(), server.url());
+  done = true;
+  roaming.join();
   expect_union("30 % of connections cut mid-message");
-  std::cout << fmt::format("[fleet] cuts: robots' link {} of {} connections, server's {} of {}\n", robots.cuts(),
-                           robots.accepted(), server.cuts(), server.accepted());
+  std::cout << fmt::format("[fleet] cut mid-message: robots' link {} of {} connections (each also dropped within "
+                           "0.4 s), server's {} of {}\n",
+                           robots.cuts(), robots.accepted(), server.cuts(), server.accepted());
   EXPECT_GT(robots.cuts() + server.cuts(), 0u);
 }
 
