@@ -244,17 +244,25 @@ TEST_F(Fleet, LongLatency) {
 }
 
 TEST_F(Fleet, RobotKilledMidSend) {
+  // r1's link is slow (0.3 s each way), so that messages are in flight when it is killed, halfway
+  // through its patrol.
+  FaultProxy slow(broker_.port(), {false, 0.0, 0, 0.3, 6});
   const int server = start_server(broker_.url());
-  const int victim = start_robot("r1", broker_.url());
+  const int victim = start_robot("r1", slow.url());
   std::vector<int> others = {start_robot("r2", broker_.url()), start_robot("r3", broker_.url())};
-  sleep_s(1.5);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (count(map_of("r1"), "frames") < kVisits / 2 && std::chrono::steady_clock::now() < deadline) sleep_s(0.01);
   ::kill(victim, SIGKILL);
   ::waitpid(victim, nullptr, 0);
   const auto before = waiting(map_of("r1"));
+  const auto frames_before = count(map_of("r1"), "frames");
+  EXPECT_GT(before, 0u) << "killed with nothing in flight";
+  EXPECT_LT(frames_before, static_cast<std::size_t>(kVisits)) << "killed after its patrol";
   for (const int p : others) EXPECT_EQ(wait_child(p, 90), 0);
   drain(broker_.url());  // r1 patrols again: the rest of its frames, and what was waiting
   stop_server(server);
-  std::cout << fmt::format("[fleet] r1 killed with {} messages waiting in its outbox\n", before);
+  std::cout << fmt::format("[fleet] r1 killed after {} of its {} frames, {} messages waiting in its outbox\n",
+                           frames_before, kVisits, before);
   expect_union("robot SIGKILL mid-send, run again");
 }
 
