@@ -62,9 +62,10 @@ void serve(const FleetOptions& o) {
   if (!o.quiet)
     for (const auto& r : central.fleet_robots())
       fmt::print(stderr, "cboscan: fleet: robot {}: {} messages merged, last seq {}\n", r.robot, r.merged, r.last_seq);
-  fmt::print(stderr, "cboscan: fleet: central map {}: {} frames ({} skipped), {} observations, {} alerts ({} open); {} "
-             "messages rejected in all\n", o.map, c.frames, c.skipped, c.observations, c.alerts, c.open_alerts,
-             central.fleet_rejected());
+  fmt::print(stderr,
+             "cboscan: fleet: central map {}: {} frames ({} skipped), {} observations, {} alerts ({} open); {} messages "
+             "rejected in all\n",
+             o.map, c.frames, c.skipped, c.observations, c.alerts, c.open_alerts, central.fleet_rejected());
 }
 
 }  // namespace

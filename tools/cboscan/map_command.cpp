@@ -3,8 +3,8 @@
 
 #include <cbostm/core/error.hpp>
 #include <cbostm/map/map_export.hpp>
-#include <cbostm/map/site_alerts.hpp>
 #include <cbostm/map/semantic_map.hpp>
+#include <cbostm/map/site_alerts.hpp>
 
 #include <fmt/core.h>
 #include <fmt/format.h>
