@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <sys/wait.h>
@@ -167,7 +168,7 @@ TEST_F(Fleet, ThreeRobotsInterleavedOutOfOrderGiveOneSiteWideAlert) {
   // r1 straight to the broker, r2 through a slow link, r3 through one that cuts half its
   // connections: their messages arrive interleaved and late, and r3's stamps are the earliest.
   FaultProxy slow(broker_.port(), {false, 0.0, 0, 0.2, 1});
-  FaultProxy cutting(broker_.port(), {false, 0.5, 4000, 0.0, 2});
+  FaultProxy cutting(broker_.port(), {false, 0.5, 4000, 0.0, 1});
   const int server = start_server(broker_.url());
   const std::vector<std::pair<std::string, std::string>> robots = {
       {"r3", cutting.url()}, {"r2", slow.url()}, {"r1", broker_.url()}};
@@ -194,6 +195,17 @@ TEST_F(Fleet, ThreeRobotsInterleavedOutOfOrderGiveOneSiteWideAlert) {
   const auto shown = run_command(kCboscan + " map alerts --map " + central().string());
   EXPECT_EQ(shown.exit_code, 0) << shown.err;
   EXPECT_NE(shown.out.find("(3 alerts)"), std::string::npos) << shown.out;
+  const auto per_robot = run_command(kCboscan + " map alerts --per-robot --map " + central().string());
+  EXPECT_EQ(per_robot.exit_code, 0) << per_robot.err;
+  EXPECT_EQ(std::count(per_robot.out.begin(), per_robot.out.end(), '\n'), static_cast<long>(all.size()));
+  // The other map commands read a central map as any map; the csv names each observation's robot.
+  for (const std::string cmd : {"show", "history ext_1", "export --format json"}) {
+    const auto r = run_command(kCboscan + " map " + cmd + " --map " + central().string());
+    EXPECT_EQ(r.exit_code, 0) << cmd << ": " << r.err;
+  }
+  const auto csv = run_command(kCboscan + " map export --format csv --map " + central().string());
+  EXPECT_EQ(csv.out.substr(0, csv.out.find('\n')), "file,object,model,truth,predicted,score,robot");
+  for (const auto& r : kRobots) EXPECT_NE(csv.out.find("," + r + "\n"), std::string::npos) << r;
 }
 
 TEST_F(Fleet, BrokerDownForPartOfTheRun) {
