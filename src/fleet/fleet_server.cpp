@@ -8,12 +8,19 @@
 #include <fmt/core.h>
 
 #include <chrono>
+#include <map>
+#include <utility>
+#include <vector>
 
 namespace cbostm {
 
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// Messages merged in one commit at most: one fsync covers them, and a robot's ack waits no longer
+// than the batch takes.
+constexpr std::size_t kBatch = 200;
 
 // The default client id is fixed per prefix: the broker keeps the session's messages under it.
 std::string server_client_id(const std::string& prefix) {
@@ -39,7 +46,7 @@ struct FleetServer::Impl {
         client(config.broker,
                config.broker.client_id.empty() ? server_client_id(config.topic_prefix) : config.broker.client_id, false,
                {[this] { connected(); }, [this] { say("disconnected from the broker; reconnecting"); },
-                [this](const std::string& t, std::string p) { message(t, p); }}) {}
+                [this](const std::string& t, std::string p) { message(t, std::move(p)); }}) {}
 
   void say(const std::string& line) {
     if (log) log(line);
@@ -56,30 +63,46 @@ struct FleetServer::Impl {
                    fmt::format("{{\"v\":1,\"map\":\"{}\",\"seq\":{}}}", map_id, seq), 1, true);
   }
 
-  void message(const std::string& topic, const std::string& payload) {
+  void message(const std::string& topic, std::string payload) {
     last_message = Clock::now();
-    const std::string robot = robot_of_frames_topic(config.topic_prefix, topic);
-    FleetMerge r;
+    pending.push_back({topic, robot_of_frames_topic(config.topic_prefix, topic), std::move(payload)});
+  }
+
+  // What has arrived, merged in one commit (one fsync for the lot), then acknowledged: per robot,
+  // the last seq merged.
+  void merge_pending() {
+    if (pending.empty()) return;
+    std::vector<FleetMerge> results;
     try {
-      r = central.merge_fleet_message(topic, robot, payload, site);
+      results = central.merge_fleet_messages(pending, site);
     } catch (const std::exception& e) {
-      // The central map could not be written: not acknowledged, so the robot sends it again.
-      ++totals.rejected;
-      say(fmt::format("cannot merge a message on {}: {}", topic, one_line(e.what())));
+      // The central map could not be written: nothing acknowledged, so the robots send it again.
+      totals.rejected += pending.size();
+      say(fmt::format("cannot merge {} messages: {}", pending.size(), one_line(e.what())));
+      pending.clear();
       return;
     }
-    switch (r.status) {
-      case FleetMerge::Status::merged: ++totals.merged; break;
-      case FleetMerge::Status::duplicate: ++totals.duplicates; break;
-      case FleetMerge::Status::out_of_order: ++totals.out_of_order; return;  // the robot goes back to its ack
-      case FleetMerge::Status::rejected:
-        ++totals.rejected;
-        say(fmt::format("rejected {} bytes on {}{}: {}", payload.size(), one_line(topic),
-                        r.seq > 0 ? fmt::format(" (seq {})", r.seq) : std::string(), one_line(r.reason)));
-        return;
+    std::map<std::string, std::pair<std::string, std::int64_t>> acks;  // robot -> map id, seq
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const FleetMerge& r = results[i];
+      const FleetIncoming& m = pending[i];
+      switch (r.status) {
+        case FleetMerge::Status::merged: ++totals.merged; break;
+        case FleetMerge::Status::duplicate: ++totals.duplicates; break;
+        case FleetMerge::Status::out_of_order: ++totals.out_of_order; continue;  // the robot goes back to its ack
+        case FleetMerge::Status::rejected:
+          ++totals.rejected;
+          say(fmt::format("rejected {} bytes on {}{}: {}", m.payload.size(), one_line(m.topic),
+                          r.seq > 0 ? fmt::format(" (seq {})", r.seq) : std::string(), one_line(r.reason)));
+          continue;
+      }
+      acks[r.robot] = {map_id_of(m.payload), r.last_seq};
     }
-    acknowledge(r.robot, map_id_of(payload), r.last_seq);
+    pending.clear();
+    for (const auto& [robot, ack] : acks) acknowledge(robot, ack.first, ack.second);
   }
+
+  std::vector<FleetIncoming> pending;  // received, not yet merged
 
   // The "map" of a message already merged (so well-formed): the ack names it.
   static std::string map_id_of(const std::string& payload) {
@@ -104,6 +127,14 @@ ServerTotals FleetServer::run(const std::atomic<bool>& stop) {
   std::string error_said;
   while (!stop) {
     s.client.step(50);
+    // Whatever else is there already, up to a batch, goes into the same commit.
+    const auto until = Clock::now() + std::chrono::milliseconds(20);
+    while (!s.pending.empty() && s.pending.size() < kBatch && Clock::now() < until) {
+      const std::size_t before = s.pending.size();
+      s.client.step(0);
+      if (s.pending.size() == before) break;
+    }
+    s.merge_pending();
     if (!s.client.connected() && s.client.last_error() != error_said) {
       error_said = s.client.last_error();
       s.say(fmt::format("broker {}: {}; trying again", s.config.broker.url, error_said));

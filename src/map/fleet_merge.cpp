@@ -20,6 +20,7 @@
 namespace cbostm {
 
 using map_detail::ColumnType;
+using map_detail::exec;
 using map_detail::Statement;
 
 const char* to_string(FleetMerge::Status s) {
@@ -219,62 +220,72 @@ FleetMerge SemanticMap::merge_fleet_message(const std::string& topic, const std:
     const YAML::Node f = m["f"];
     if (!f.IsDefined() || !f.IsMap()) throw Refused("no frame (\"f\")");
 
-    transaction([&] {
-      try {
-        // Where this robot's sequence stands: a map the server has not heard of starts at its base.
-        std::int64_t last = base - 1;
-        {
-          Statement r(db, path_, "SELECT map_id, last_seq FROM fleet_robots WHERE robot = ?1");
-          r.bind(1, robot);
-          if (r.step() && r.text(0) == map_id) last = r.int64(1);
+    // A savepoint, not a transaction: alone it is one, and inside merge_fleet_messages' it undoes
+    // only this message.
+    exec(db, path_, "SAVEPOINT fleet_message");
+    try {
+      [&] {  // a function of its own, so that a copy or a gap can return early
+        try {
+          // Where this robot's sequence stands: a map the server has not heard of starts at its base.
+          std::int64_t last = base - 1;
+          {
+            Statement r(db, path_, "SELECT map_id, last_seq FROM fleet_robots WHERE robot = ?1");
+            r.bind(1, robot);
+            if (r.step() && r.text(0) == map_id) last = r.int64(1);
+          }
+          out.last_seq = last;
+          if (out.seq <= last) {
+            out.status = FleetMerge::Status::duplicate;
+            return;
+          }
+          if (out.seq > last + 1) {
+            out.status = FleetMerge::Status::out_of_order;
+            out.reason = fmt::format("seq {} while {} is the next", out.seq, last + 1);
+            return;
+          }
+          out.status = FleetMerge::Status::merged;
+          const std::string status = text(f, "st").empty() ? "ok" : text(f, "st");
+          if (status != "ok" && status != "skipped") throw Refused(fmt::format("frame status '{}'", status));
+          Statement seen(db, path_, "SELECT 1 FROM frames WHERE source = ?1 AND path = ?2 AND stamp = ?3");
+          seen.bind(1, robot).bind(2, text(f, "path")).bind(3, number<double>(f, "t"));
+          // The same frame from a new map of the robot (patrolled again on the same inputs): known.
+          const bool known_frame = seen.step();
+          if (known_frame) out.status = FleetMerge::Status::duplicate;
+          std::int64_t frame_id = 0;
+          if (!known_frame) {
+            Statement add(db, path_,
+                          ("INSERT INTO frames (source" + names(kFleetFrameColumns) + ") VALUES (?1" +
+                           parameters(2, kFleetFrameColumns.size()) + ")")
+                              .c_str());
+            add.bind(1, robot);
+            bind_columns(add, 2, f, kFleetFrameColumns);
+            add.bind(5, status);
+            add.run();
+            frame_id = sqlite3_last_insert_rowid(db);
+          }
+          merge_observations(db, path_, robot, f, list(m, "obs"), site, known_frame ? 0 : frame_id);
+          if (!known_frame)
+            for (const YAML::Node& a : list(m, "al")) merge_alert_event(db, path_, robot, a);
+          Statement r(db, path_,
+                      "INSERT INTO fleet_robots (robot, map_id, last_seq, merged, updated) VALUES (?1, ?2, ?3, 1, ?4) "
+                      "ON CONFLICT (robot) DO UPDATE SET merged = CASE WHEN map_id = ?2 THEN merged + 1 ELSE 1 END, "
+                      "map_id = ?2, last_seq = ?3, updated = ?4");
+          r.bind(1, robot).bind(2, map_id).bind(3, out.seq).bind(4, now());
+          r.run();
+          out.last_seq = out.seq;
+        } catch (const Error& e) {
+          // A row the map's constraints refuse (the checks above should leave none): the message's fault.
+          if ((sqlite3_errcode(db) & 0xff) == SQLITE_CONSTRAINT)
+            throw Refused(fmt::format("refused by the map: {}", e.what()));
+          throw;
         }
-        out.last_seq = last;
-        if (out.seq <= last) {
-          out.status = FleetMerge::Status::duplicate;
-          return;
-        }
-        if (out.seq > last + 1) {
-          out.status = FleetMerge::Status::out_of_order;
-          out.reason = fmt::format("seq {} while {} is the next", out.seq, last + 1);
-          return;
-        }
-        out.status = FleetMerge::Status::merged;
-        const std::string status = text(f, "st").empty() ? "ok" : text(f, "st");
-        if (status != "ok" && status != "skipped") throw Refused(fmt::format("frame status '{}'", status));
-        Statement seen(db, path_, "SELECT 1 FROM frames WHERE source = ?1 AND path = ?2 AND stamp = ?3");
-        seen.bind(1, robot).bind(2, text(f, "path")).bind(3, number<double>(f, "t"));
-        // The same frame from a new map of the robot (patrolled again on the same inputs): known.
-        const bool known_frame = seen.step();
-        if (known_frame) out.status = FleetMerge::Status::duplicate;
-        std::int64_t frame_id = 0;
-        if (!known_frame) {
-          Statement add(db, path_,
-                        ("INSERT INTO frames (source" + names(kFleetFrameColumns) + ") VALUES (?1" +
-                         parameters(2, kFleetFrameColumns.size()) + ")")
-                            .c_str());
-          add.bind(1, robot);
-          bind_columns(add, 2, f, kFleetFrameColumns);
-          add.bind(5, status);
-          add.run();
-          frame_id = sqlite3_last_insert_rowid(db);
-        }
-        merge_observations(db, path_, robot, f, list(m, "obs"), site, known_frame ? 0 : frame_id);
-        if (!known_frame)
-          for (const YAML::Node& a : list(m, "al")) merge_alert_event(db, path_, robot, a);
-        Statement r(db, path_,
-                    "INSERT INTO fleet_robots (robot, map_id, last_seq, merged, updated) VALUES (?1, ?2, ?3, 1, ?4) "
-                    "ON CONFLICT (robot) DO UPDATE SET merged = CASE WHEN map_id = ?2 THEN merged + 1 ELSE 1 END, "
-                    "map_id = ?2, last_seq = ?3, updated = ?4");
-        r.bind(1, robot).bind(2, map_id).bind(3, out.seq).bind(4, now());
-        r.run();
-        out.last_seq = out.seq;
-      } catch (const Error& e) {
-        // A row the map's constraints refuse (the checks above should leave none): the message's fault.
-        if ((sqlite3_errcode(db) & 0xff) == SQLITE_CONSTRAINT)
-          throw Refused(fmt::format("refused by the map: {}", e.what()));
-        throw;
-      }
-    });
+      }();
+      exec(db, path_, "RELEASE fleet_message");
+    } catch (...) {
+      sqlite3_exec(db, "ROLLBACK TO fleet_message", nullptr, nullptr, nullptr);
+      sqlite3_exec(db, "RELEASE fleet_message", nullptr, nullptr, nullptr);
+      throw;
+    }
   } catch (const std::exception& e) {
     const bool refused = dynamic_cast<const Refused*>(&e) != nullptr || dynamic_cast<const YAML::Exception*>(&e);
     if (!refused) throw;  // the central map cannot be written: not the message's fault
@@ -285,8 +296,17 @@ FleetMerge SemanticMap::merge_fleet_message(const std::string& topic, const std:
                 "?2, ?3, ?4, ?5) ON CONFLICT (topic, robot, seq, reason) DO UPDATE SET count = count + 1, "
                 "last_received = ?1");
     s.bind(1, now()).bind(2, topic).bind(3, topic_robot).bind(4, out.seq).bind(5, out.reason);
-    transaction([&] { s.run(); });
+    s.run();  // its own commit, or part of the batch's
   }
+  return out;
+}
+
+std::vector<FleetMerge> SemanticMap::merge_fleet_messages(const std::vector<FleetIncoming>& batch, const Site* site) {
+  std::vector<FleetMerge> out;
+  transaction([&] {
+    out.clear();
+    for (const FleetIncoming& m : batch) out.push_back(merge_fleet_message(m.topic, m.robot, m.payload, site));
+  });
   return out;
 }
 

@@ -43,14 +43,19 @@ struct Link {
   }
 };
 
-// Reads what `from` has into `queue`, due after `delay`; false when it closed.
-bool take(int from, std::deque<Chunk>& queue, double delay) {
+// Reads what `from` has into `queue`, due after `delay` and after the chunk before it has gone
+// through at `rate`; false when it closed.
+bool take(int from, std::deque<Chunk>& queue, double delay, double rate) {
   char buf[16384];
-  const ssize_t n = ::recv(from, buf, sizeof buf, MSG_DONTWAIT);
+  const ssize_t n = ::recv(from, buf, rate > 0 ? std::min<std::size_t>(sizeof buf, 512) : sizeof buf, MSG_DONTWAIT);
   if (n == 0) return false;
   if (n < 0) return errno == EAGAIN || errno == EWOULDBLOCK;
-  queue.push_back({Clock::now() + std::chrono::microseconds(static_cast<long>(delay * 1e6)),
-                   std::string(buf, static_cast<std::size_t>(n))});
+  Clock::time_point due = Clock::now() + std::chrono::microseconds(static_cast<long>(delay * 1e6));
+  if (rate > 0) {
+    if (!queue.empty()) due = std::max(due, queue.back().due);
+    due += std::chrono::microseconds(static_cast<long>(static_cast<double>(n) / rate * 1e6));
+  }
+  queue.push_back({due, std::string(buf, static_cast<std::size_t>(n))});
   return true;
 }
 
@@ -134,7 +139,7 @@ void FaultProxy::run() {
     for (Link& l : links) {
       if (plan.down) l.dead = true;
       if (l.dead) continue;
-      if (!take(l.client, l.up, plan.delay) || !take(l.server, l.down, plan.delay)) l.dead = true;
+      if (!take(l.client, l.up, plan.delay, plan.rate) || !take(l.server, l.down, plan.delay, plan.rate)) l.dead = true;
       if (!give(l.server, l.up, l, cuts_) || !give(l.client, l.down, l, cuts_)) l.dead = true;
     }
     links.remove_if([](const Link& l) { return l.dead; });

@@ -1,8 +1,8 @@
 #pragma once
 // A TCP proxy on 127.0.0.1 between MQTT clients and the broker, that breaks the link as a site's
 // Wi-Fi does: refuses connections (the link is down), cuts a share of them after a random number of
-// bytes (mid-message), holds every chunk for a while (latency). One thread; the plan can change
-// while it runs.
+// bytes (mid-message), holds every chunk for a while (latency), lets bytes through at a given rate (a
+// thin link). One thread; the plan can change while it runs.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -18,6 +18,7 @@ struct FaultPlan {
   std::size_t cut_after_max = 2048;
   double delay = 0.0;          // [s] each chunk is held in each direction
   std::uint64_t seed = 1;
+  double rate = 0.0;           // [bytes/s] in each direction of each connection; 0: as fast as it goes
 };
 
 class FaultProxy {

@@ -279,9 +279,12 @@ TEST_F(Fleet, RobotKilledMidSend) {
 }
 
 TEST_F(Fleet, ServerKilledMidMerge) {
+  // The robots on thin links (8 KB/s each, about 20 messages a second), so that the messages come
+  // while the server is killed and restarted, not all before.
+  FaultProxy thin(broker_.port(), {false, 0.0, 0, 0.0, 7, 8000.0});
   int server = start_server(broker_.url());
   std::vector<int> robots;
-  for (const auto& r : kRobots) robots.push_back(start_robot(r, broker_.url()));
+  for (const auto& r : kRobots) robots.push_back(start_robot(r, thin.url()));
   std::vector<std::string> at;
   for (int kill = 1; kill <= 3; ++kill) {
     // Killed while it merges: once the central map holds another 30 frames.
@@ -298,7 +301,7 @@ TEST_F(Fleet, ServerKilledMidMerge) {
   }
   sleep_s(0.5);
   for (const int p : robots) EXPECT_EQ(wait_child(p, 90), 0);
-  drain(broker_.url());
+  drain(thin.url());
   stop_server(server);
   std::cout << fmt::format("[fleet] server killed with {} frames in the central map\n", fmt::join(at, ", then "));
   expect_union("server SIGKILL mid-merge three times");

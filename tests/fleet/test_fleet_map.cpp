@@ -156,6 +156,35 @@ TEST_F(FleetMap, OnlyTheNextSeqIsMergedAndAcknowledgedOutboxMessagesGo) {
   EXPECT_EQ(central.counts().frames, 3u);
 }
 
+TEST_F(FleetMap, ABatchIsOneCommitAndARefusedMessageUndoesOnlyItself) {
+  const auto r1 = dir_ / "r1.db";
+  SemanticMap map(r1);
+  map.enable_outbox();
+  map.transaction([&] { map.sync_objects(site_); });
+  for (int i = 0; i < 3; ++i) (void)frame(map, "r1", 4000 + i, "present");
+  cbostm::MapOutbox outbox(r1);
+  const auto all = outbox.after(0, 10);
+  const auto in = [&](std::size_t i) {
+    return cbostm::FleetIncoming{"t/r1/frames", "r1", cbostm::fleet_payload("r1", outbox.map_id(), all[i].seq, 1, all[i].body)};
+  };
+  SemanticMap central(dir_ / "central.db");
+  central.transaction([&] { central.sync_objects(site_); });
+  std::string unknown = in(1).payload;
+  unknown.replace(unknown.find("\"o\":\"ext_1\""), 11, "\"o\":\"ext_9\"");
+  const auto r = central.merge_fleet_messages(
+      {in(0), {"t/r1/frames", "r1", unknown}, in(1), in(0), in(2), {"t/r1/frames", "r1", "junk"}}, &site_);
+  ASSERT_EQ(r.size(), 6u);
+  EXPECT_EQ(r[0].status, FleetMerge::Status::merged);
+  EXPECT_EQ(r[1].status, FleetMerge::Status::rejected) << "seq 2 naming an object the site does not know";
+  EXPECT_EQ(r[2].status, FleetMerge::Status::merged) << "the good seq 2 after it";
+  EXPECT_EQ(r[3].status, FleetMerge::Status::duplicate);
+  EXPECT_EQ(r[4].status, FleetMerge::Status::merged);
+  EXPECT_EQ(r[4].last_seq, 3);
+  EXPECT_EQ(r[5].status, FleetMerge::Status::rejected);
+  EXPECT_EQ(map_rows(dir_ / "central.db").observations, map_rows(r1).observations);
+  EXPECT_EQ(central.fleet_rejected(), 2u);
+}
+
 TEST_F(FleetMap, BadInputIsRefusedCountedAndNeverMerged) {
   SemanticMap central(dir_ / "central.db");
   central.transaction([&] { central.sync_objects(site_); });

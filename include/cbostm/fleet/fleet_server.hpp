@@ -1,7 +1,8 @@
 #pragma once
 // The central side of the fleet: subscribes to every robot's messages (a persistent session, QoS 1,
-// so the broker keeps them while the server is down), merges each into the central map in one
-// transaction with the robot's last seq, and only then acknowledges it. Killed at any moment it
+// so the broker keeps them while the server is down), merges each into the central map with the
+// robot's last seq (what has arrived together in one transaction), and only after the commit
+// acknowledges it. Killed at any moment it
 // loses nothing: what was not committed is not acknowledged, and the robot sends it again.
 #include <cbostm/fleet/broker.hpp>
 #include <cbostm/map/semantic_map.hpp>

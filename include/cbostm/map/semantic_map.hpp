@@ -93,6 +93,13 @@ struct FleetMerge {
 };
 [[nodiscard]] const char* to_string(FleetMerge::Status s);
 
+// A message as the central map's server received it.
+struct FleetIncoming {
+  std::string topic;
+  std::string robot;  // of its topic
+  std::string payload;
+};
+
 // A robot a central map has merged messages from.
 struct FleetRobot {
   std::string robot;
@@ -162,6 +169,9 @@ class SemanticMap {
   // seq is merged; `site` (may be null: any robot and object) names the robots and objects known.
   FleetMerge merge_fleet_message(const std::string& topic, const std::string& topic_robot, const std::string& payload,
                                  const Site* site);
+  // The same for each message of `batch`, in order, in one transaction (one commit for them all;
+  // a refused message undoes only itself). Acknowledge what it merged only after it returns.
+  std::vector<FleetMerge> merge_fleet_messages(const std::vector<FleetIncoming>& batch, const Site* site);
   [[nodiscard]] std::vector<FleetRobot> fleet_robots() const;
   [[nodiscard]] std::size_t fleet_rejected() const;  // messages refused, counting each time
 
