@@ -44,7 +44,8 @@ std::string body(const std::string& robot, std::int64_t seq, int objects, std::m
   std::string out = fmt::format(R"("f":{{"path":"/var/lib/cbostm/{}/frames/{:06d}.pcd","t":{},"r":"{}"}},"obs":[)", robot,
                                 seq, stamp, robot);
   for (int i = 0; i < objects; ++i)
-    out += fmt::format(R"({}{{"id":{},"m":"door","o":"door_{}","l":"closed","s":"closed","sc":{},"ru":"open_22.5","rs":{},"n":{},"vs":{},"vh":{}}})",
+    out += fmt::format(R"({}{{"id":{},"m":"door","o":"door_{}","l":"closed","s":"closed","sc":{},"ru":"open_22.5",)"
+                       R"("rs":{},"n":{},"vs":{},"vh":{}}})",
                        i ? "," : "", seq * objects + i, i, u(rng), u(rng), 3000 + static_cast<int>(u(rng) * 5000), u(rng),
                        u(rng));
   return out + "]";

@@ -75,6 +75,14 @@ class FleetMap : public ::testing::Test {
     return seq;
   }
 
+  // A robot's map at `path` with its outbox on and `n` frames of r1, one a second from `stamp`.
+  void robot_map(const std::filesystem::path& path, int n, double stamp) const {
+    SemanticMap map(path);
+    map.enable_outbox();
+    map.transaction([&] { map.sync_objects(site_); });
+    for (int i = 0; i < n; ++i) (void)frame(map, "r1", stamp + i, "present");
+  }
+
   static AlertEvent event(AlertEvent::Type type, const std::string& robot, double stamp) {
     AlertEvent e;
     e.type = type;
@@ -132,10 +140,7 @@ TEST_F(FleetMap, TheCentralMapHoldsTheRobotsRowsExactly) {
 
 TEST_F(FleetMap, OnlyTheNextSeqIsMergedAndAcknowledgedOutboxMessagesGo) {
   const auto r1 = dir_ / "r1.db";
-  SemanticMap map(r1);
-  map.enable_outbox();
-  map.transaction([&] { map.sync_objects(site_); });
-  for (int i = 0; i < 4; ++i) (void)frame(map, "r1", 2000 + i, "present");
+  robot_map(r1, 4, 2000);
   cbostm::MapOutbox outbox(r1);
   const auto all = outbox.after(0, 10);
   ASSERT_EQ(all.size(), 4u);
@@ -158,10 +163,7 @@ TEST_F(FleetMap, OnlyTheNextSeqIsMergedAndAcknowledgedOutboxMessagesGo) {
 
 TEST_F(FleetMap, ABatchIsOneCommitAndARefusedMessageUndoesOnlyItself) {
   const auto r1 = dir_ / "r1.db";
-  SemanticMap map(r1);
-  map.enable_outbox();
-  map.transaction([&] { map.sync_objects(site_); });
-  for (int i = 0; i < 3; ++i) (void)frame(map, "r1", 4000 + i, "present");
+  robot_map(r1, 3, 4000);
   cbostm::MapOutbox outbox(r1);
   const auto all = outbox.after(0, 10);
   const auto in = [&](std::size_t i) {
@@ -189,15 +191,9 @@ TEST_F(FleetMap, BadInputIsRefusedCountedAndNeverMerged) {
   SemanticMap central(dir_ / "central.db");
   central.transaction([&] { central.sync_objects(site_); });
   const auto r1 = dir_ / "r1.db";
-  std::string good;
-  {
-    SemanticMap map(r1);
-    map.enable_outbox();
-    map.transaction([&] { map.sync_objects(site_); });
-    (void)frame(map, "r1", 3000, "present");
-    cbostm::MapOutbox outbox(r1);
-    good = cbostm::fleet_payload("r1", outbox.map_id(), 1, 1, outbox.after(0, 1).at(0).body);
-  }
+  robot_map(r1, 1, 3000);
+  const cbostm::MapOutbox outbox(r1);
+  const std::string good = cbostm::fleet_payload("r1", outbox.map_id(), 1, 1, outbox.after(0, 1).at(0).body);
   std::string unknown_object = good;
   unknown_object.replace(unknown_object.find("\"o\":\"ext_1\""), 11, "\"o\":\"ext_9\"");
   std::string nan_score = good;
