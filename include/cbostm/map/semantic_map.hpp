@@ -164,9 +164,10 @@ class SemanticMap {
   // Queues frame `frame_id` as committed, with `events`; call it inside the frame's transaction.
   std::int64_t queue_frame_message(std::int64_t frame_id, const std::vector<AlertEvent>& events);
 
-  // The fleet, central side: merges one message received on `topic` (robot `topic_robot`) in one
-  // transaction, or refuses it (recorded in fleet_rejected, never merged). Only the robot's next
-  // seq is merged; `site` (may be null: any robot and object) names the robots and objects known.
+  // The fleet, central side: merges one message received on `topic` (robot `topic_robot`) whole,
+  // with the robot's last seq (its own transaction), or refuses it (recorded in fleet_rejected,
+  // never merged). Only the robot's next seq is merged; `site` (may be null: any robot and
+  // object) names the robots and objects known.
   FleetMerge merge_fleet_message(const std::string& topic, const std::string& topic_robot, const std::string& payload,
                                  const Site* site);
   // The same for each message of `batch`, in order, in one transaction (one commit for them all;
