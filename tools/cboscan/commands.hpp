@@ -11,9 +11,9 @@ void add_eval_command(CLI::App& app);
 void add_metrics_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_patrol_command(CLI::App& app);
+void add_fleet_command(CLI::App& app);
 void add_map_command(CLI::App& app);
 void add_peers_command(CLI::App& app);
 void add_bag_command(CLI::App& app);
-void add_fleet_command(CLI::App& app);
 
 }  // namespace cboscan

@@ -20,10 +20,10 @@ int main(int argc, char** argv) {
   cboscan::add_metrics_command(app);
   cboscan::add_synth_command(app);
   cboscan::add_patrol_command(app);
+  cboscan::add_fleet_command(app);
   cboscan::add_map_command(app);
   cboscan::add_peers_command(app);
   cboscan::add_bag_command(app);
-  cboscan::add_fleet_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
