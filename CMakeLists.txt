@@ -41,6 +41,8 @@ include(CbostmRos)
 include(CbostmRosNode)
 # Optional: the Python bindings (python/), when pybind11, Python's headers and numpy are installed.
 include(CbostmPython)
+# Optional: the fleet's MQTT client (src/fleet), with libmosquitto.
+include(CbostmMqtt)
 
 # Installed binaries find cbostm's libraries without LD_LIBRARY_PATH.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -5,6 +5,7 @@
 #   pose     pose estimator, references, the object's pose and opening
 #   inspect  the one-frame API: frame + sensor pose in, every object's answer out
 #   map      anomaly rules, semantic map, patrol loop                         SQLite private
+#   fleet    (map <- fleet) robots' outboxes to a central map through MQTT    libmosquitto private (optional)
 #   eval     metrics, reports, the evaluation protocol
 #   viz      pictures: depth images on a fixed colour scale, with their key  cairo private
 #   synth    the simulator
@@ -55,6 +56,7 @@ add_subdirectory(map)
 add_subdirectory(synth)
 add_subdirectory(peers)
 add_subdirectory(bag)
+add_subdirectory(fleet)
 
 # The umbrella: every component.
 add_library(cbostm INTERFACE)

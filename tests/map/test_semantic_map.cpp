@@ -296,7 +296,7 @@ TEST_F(Map, ExportsParseAndCarryTheCurrentState) {
   (void)frame(map, 2000, "missing", {event(AlertEvent::Type::raised, 2000)});
 
   const std::string json = cbostm::map_export(map, cbostm::MapExportFormat::json);
-  for (const char* key : {"\"schema_version\":4", "\"objects\":[", "\"open_alerts\":[{", "\"kind\":\"missing\"",
+  for (const char* key : {"\"schema_version\":5", "\"objects\":[", "\"open_alerts\":[{", "\"kind\":\"missing\"",
                           "\"last_seen_by\":\"r1\"", "\"state\":\"missing\""})
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
 
@@ -320,7 +320,7 @@ TEST_F(Map, ExportsParseAndCarryTheCurrentState) {
   EXPECT_EQ(preds[0].truth, "present");
   EXPECT_EQ(preds[0].predicted, "missing");
   const std::string csv = cbostm::map_export(map, cbostm::MapExportFormat::csv);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "file,object,model,truth,predicted,score");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "file,object,model,truth,predicted,score,robot");
   EXPECT_THROW((void)cbostm::map_export_format_from_string("xml"), cbostm::Error);
   EXPECT_EQ(cbostm::iso8601_utc(1767614400.25), "2026-01-05T12:00:00.250Z");
 }

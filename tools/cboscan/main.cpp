@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   cboscan::add_metrics_command(app);
   cboscan::add_synth_command(app);
   cboscan::add_patrol_command(app);
+  cboscan::add_fleet_command(app);
   cboscan::add_map_command(app);
   cboscan::add_peers_command(app);
   cboscan::add_bag_command(app);
