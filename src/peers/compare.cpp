@@ -71,7 +71,9 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
   std::mt19937_64 keep_rng(options.pointnet_options.seed);
   const std::size_t keep = kKeptPerPoint * static_cast<std::size_t>(std::max(1, options.pointnet_options.points));
   log(fmt::format("reading {} training frames", train.size()));
+  options.progress.begin_phase("training", train.size());
   for (const auto& item : train) {
+    options.progress.done(dataset_relative(item.file, dataset));
     const ObjectSpec& obj = site.object(item.object_id);
     ObjectPeers& p = peers.at(obj.id);
     const Frame frame = read_frame(item.file);
@@ -92,6 +94,7 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
       pn.train_seconds += seconds_since(t0);
     }
   }
+  options.progress.end_phase();
   for (const auto& o : site.objects) {
     ObjectPeers& p = peers.at(o.id);
     attach_dataset_references(dataset, p.templates);
@@ -128,7 +131,9 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
 
   // Test split: each frame through each method, timed from the loaded frame to the label.
   log(fmt::format("classifying {} test frames", test_all.size()));
+  options.progress.begin_phase("classifying", test_all.size());
   for (const auto& item : test_all) {
+    options.progress.done(dataset_relative(item.file, dataset));
     const ObjectSpec& obj = site.object(item.object_id);
     ObjectPeers& p = peers.at(obj.id);
     if (p.templates.empty())
@@ -166,6 +171,7 @@ PeerComparison compare_peers(const std::filesystem::path& dataset, const PeerOpt
       pn.predictions.push_back({file, obj.id, obj.model, item.label, label, std::numeric_limits<double>::quiet_NaN()});
     }
   }
+  options.progress.end_phase();
   out.test_frames = cbo.predictions.size();
   if (out.test_frames == 0) throw Error(fmt::format("{}: every test frame was left out", dataset.string()));
   if (out.skipped_frames > 0)

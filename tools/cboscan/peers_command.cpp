@@ -1,5 +1,6 @@
 // cboscan peers: cbostm against ESF + nearest neighbour and PointNet on one train/test split.
 #include "commands.hpp"
+#include "progress.hpp"
 
 #include <cbostm/eval/metrics.hpp>
 #include <cbostm/peers/compare.hpp>
@@ -8,6 +9,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace cboscan {
 namespace {
@@ -31,6 +33,8 @@ void run(const PeersOptions& o) {
                                           : cbostm::peers::HistogramDistance::chi_square;
   p.skip_untrained_labels = !o.keep_untrained;
   if (!o.quiet) p.log = [](const std::string& s) { fmt::print(stderr, "cboscan peers: {}\n", s); };
+  std::optional<ProgressBar> bar;
+  p.progress = progress_bars(bar, o.quiet);
   const auto c = cbostm::peers::compare_peers(o.dataset, p);
   if (o.json) {
     fmt::print("{}\n", cbostm::peers::peers_json(c));

@@ -4,6 +4,7 @@
 //   cbostm    templates recorded from train, spatial template matching (as `cboscan eval`)
 //   esf-nn    PCL's ESF descriptor of the cropped area, nearest training frame of the object
 //   pointnet  PointNet classification per object on the cropped area (when built with libtorch)
+#include <cbostm/core/progress.hpp>
 #include <cbostm/eval/metrics.hpp>
 #include <cbostm/peers/esf.hpp>
 #include <cbostm/peers/pointnet.hpp>
@@ -25,6 +26,8 @@ struct PeerOptions {
   bool skip_untrained_labels = true;
   // Progress lines ("training pointnet door_101: 50 crops"), e.g. to stderr; may be empty.
   std::function<void(const std::string&)> log;
+  // Each frame read ("training"), then each test frame classified by every method ("classifying").
+  Progress progress;
 };
 
 struct MethodResult {
