@@ -14,3 +14,10 @@ target_include_directories(test_ros_node PRIVATE ${PROJECT_SOURCE_DIR}/tests/map
 target_link_libraries(test_ros_node PRIVATE PkgConfig::CBOSTM_ROS_NODE cbostm_ros_bag SQLite::SQLite3)
 target_compile_definitions(test_ros_node PRIVATE CBOSTM_NODE_DIR="$<TARGET_FILE_DIR:cbostm_node>")
 add_dependencies(test_ros_node cboscan cbostm_node)
+# ~publish: the node sends its map to `cboscan fleet serve` through a real Mosquitto on 127.0.0.1,
+# with tests/fleet's broker and row helpers.
+if(CBOSTM_WITH_MQTT AND CBOSTM_MOSQUITTO_BROKER)
+  target_sources(test_ros_node PRIVATE ${PROJECT_SOURCE_DIR}/tests/fleet/mosquitto_broker.cpp)
+  target_include_directories(test_ros_node PRIVATE ${PROJECT_SOURCE_DIR}/tests/fleet)
+  target_compile_definitions(test_ros_node PRIVATE CBOSTM_MOSQUITTO_BROKER="${CBOSTM_MOSQUITTO_BROKER}")
+endif()

@@ -10,6 +10,10 @@
 
 #include "map_rows.hpp"
 #include "ros_harness.hpp"
+#ifdef CBOSTM_MOSQUITTO_BROKER
+#include "fleet_rows.hpp"
+#include "mosquitto_broker.hpp"
+#endif
 #include "run_command.hpp"
 #include "temp_dir.hpp"
 
@@ -81,6 +85,20 @@ class Process {
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
   [[nodiscard]] bool running() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
+  // Waits up to `timeout` for it to end by itself: its exit status, or -1 while it still runs.
+  int wait(std::chrono::seconds timeout) {
+    if (pid_ <= 0) return status_;
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    int st = 0;
+    while (std::chrono::steady_clock::now() < until) {
+      if (::waitpid(pid_, &st, WNOHANG) == pid_) {
+        pid_ = -1;
+        return status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return -1;
+  }
   // The exit status, or -1 when it had to be killed.
   int stop(std::chrono::seconds grace = std::chrono::seconds(20)) {
     if (pid_ <= 0) return status_;
@@ -152,11 +170,13 @@ struct NodeRun {
   fs::path map;
 };
 
-// One bag played: how many answers the node has given in all once it is done, and what to do then.
+// One bag played: how many answers the node has given in all once it is done, what to do then, and
+// what to do before it plays (the node is up).
 struct Playback {
   fs::path bag;
   std::size_t answers = 0;
   std::function<void()> after;
+  std::function<void()> before;
 };
 
 // Starts rosmaster and the node (through its launch file, with the template store `templates`) on
@@ -188,6 +208,7 @@ void run_node(const fs::path& d, const std::string& name, const fs::path& templa
       << text_of(dir / "node.log") << "\nrosnode list: " << run_command("timeout 20 rosnode list").out
       << "\nrostopic info: " << run_command("timeout 20 rostopic info /cbostm/states 2>&1").out;
   for (const Playback& p : bags) {
+    if (p.before) p.before();
     const auto play = run_command("rosbag play --quiet --wait-for-subscribers " + q(p.bag));
     ASSERT_EQ(play.exit_code, 0) << play.err;
     EXPECT_TRUE(wait_for([&] { return listener->received().size() >= p.answers; }, std::chrono::seconds(120)));
@@ -265,7 +286,7 @@ TEST_F(RosNode, PublishesWhatThePatrolFindsFromABagAndKeepsGoingPastBadMessages)
   rh::write_bag(bag_path, {kTopic, "", "", ""}, {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0},
                 steps, 0.3);
   NodeRun run;
-  run_node(d, "clouds", d / "templates", "points:=" + kTopic, {{bag_path, frames_->size() + 2, {}}}, run);
+  run_node(d, "clouds", d / "templates", "points:=" + kTopic, {{bag_path, frames_->size() + 2, {}, {}}}, run);
   if (HasFatalFailure()) return;
 
   // Every message answered, the two bad ones skipped with their reasons.
@@ -351,7 +372,7 @@ TEST_F(RosNode, DepthImagesWithCameraInfoGiveTheCloudsAnswers) {
   NodeRun run;
   run_node(d, "images", d / "templates",
            "depth_image:=/camera/depth/image_raw camera_info:=/camera/depth/camera_info",
-           {{bag_path, frames_->size() + 1, {}}}, run);
+           {{bag_path, frames_->size() + 1, {}, {}}}, run);
   if (HasFatalFailure()) return;
   expect_the_patrols_answers(d, run, frames_->size(), "rgb8");
 }
@@ -393,7 +414,7 @@ TEST_F(RosNode, CompressedDepthGivesTheCloudsAnswers) {
   NodeRun run;
   run_node(d, "compressed", d / "templates",
            "compressed_depth:=/camera/depth/image_raw/compressedDepth camera_info:=/camera/depth/camera_info",
-           {{bag_path, frames_->size() + 1, {}}}, run);
+           {{bag_path, frames_->size() + 1, {}, {}}}, run);
   if (HasFatalFailure()) return;
   expect_the_patrols_answers(d, run, frames_->size(), "compressedDepth rvl");
 }
@@ -424,8 +445,9 @@ TEST_F(RosNode, TemplatesRecordedWhileItRunsAreUsed) {
              [&] {
                fs::copy(d / "templates", store, fs::copy_options::recursive);
                std::this_thread::sleep_for(std::chrono::seconds(4));  // 8 reload periods
-             }},
-            {d / "second.bag", frames_->size(), {}}},
+             },
+             {}},
+            {d / "second.bag", frames_->size(), {}, {}}},
            run);
   if (HasFatalFailure()) return;
   ASSERT_EQ(run.states.size(), frames_->size());
@@ -449,5 +471,89 @@ TEST_F(RosNode, TemplatesRecordedWhileItRunsAreUsed) {
   EXPECT_FALSE(from_node.empty());
   EXPECT_EQ(from_node, rows(cli_map, after));
 }
+
+#ifdef CBOSTM_MOSQUITTO_BROKER
+// ~publish for real: a Mosquitto on 127.0.0.1, `cboscan fleet serve` as a child, the node with its
+// broker and robot name, a bag played. Every frame the node commits (the skipped one too) goes
+// through the broker to the central map: once the server has stopped (--idle-exit), it holds
+// exactly the node's own map's frames, observations, alerts and their evidence, row by row, and
+// the node's outbox is empty (each row left it on the server's acknowledgement).
+TEST_F(RosNode, PublishesItsMapToTheFleetServerThroughMqtt) {
+  const auto started = std::chrono::steady_clock::now();
+  const fs::path d = data_->path();
+  const fs::path dir = d / "publish";
+  fs::create_directories(dir);
+  const fs::path site_file = d / "sim" / "site.yaml";
+  const cbostm::Site site = cbostm::load_site(site_file);
+
+  // The patrol's frames, and one cloud in a frame TF does not know: the node skips it, and a
+  // skipped frame is sent too.
+  const fs::path bag_path = d / "publish.bag";
+  std::vector<rh::BagStep> steps;
+  for (std::size_t i = 0; i < frames_->size(); ++i) {
+    const cbostm::PatrolFrameInfo& f = (*frames_)[i];
+    ASSERT_TRUE(f.base_pose.has_value());
+    const cbostm::Frame frame = cbostm::read_frame(f.path);
+    rh::BagStep step{{{*f.base_pose, "map", "base_link", f.stamp}}, {}, {}, {}};
+    step.clouds.push_back({frame.points, frame.width, frame.height, f.stamp, "camera_depth_optical_frame", true});
+    if (i == frames_->size() / 2) {
+      step.tf.push_back({*f.base_pose, "map", "base_link", f.stamp + 1});
+      step.clouds.push_back({frame.points, frame.width, frame.height, f.stamp + 1, "nowhere", true});
+    }
+    steps.push_back(std::move(step));
+  }
+  rh::write_bag(bag_path, {kTopic, "", "", ""}, {site.robot("r1").R_T_S, "base_link", "camera_depth_optical_frame", 0},
+                steps, 0.3);
+
+  // Declared before the node's run: stopped after it, also when an assertion gives up on the way.
+  cbostm::test::MosquittoBroker broker(dir);
+  if (HasFatalFailure()) return;
+  const fs::path central = dir / "central.db";
+  const fs::path node_map = dir / "node.db";  // run_node's map for "publish"
+  const fs::path serve_log = dir / "serve.log";
+  std::unique_ptr<Process> server;
+  const auto waiting = [&] { return cbostm::test::one(node_map, "SELECT count(*) FROM outbox"); };
+  NodeRun run;
+  run_node(d, "publish", d / "templates", "points:=" + kTopic + " publish:=" + broker.url(),
+           {{bag_path, frames_->size() + 1,
+             // Every frame answered: the outbox empties once the server has merged and acknowledged.
+             [&] {
+               EXPECT_TRUE(wait_for([&] { return waiting() == "0"; }, std::chrono::seconds(30)))
+                   << "the node's outbox still holds " << waiting() << " messages\nthe server says:\n"
+                   << text_of(serve_log);
+             },
+             // The node is up: the server starts now, so that its --idle-exit counts from the frames.
+             [&] {
+               server = std::make_unique<Process>(kCboscan + " fleet serve --broker " + broker.url() + " --map " +
+                                                  q(central) + " --site " + q(site_file) + " --idle-exit 10 > " +
+                                                  q(serve_log) + " 2>&1");
+             }}},
+           run);
+  if (HasFatalFailure()) return;
+  ASSERT_TRUE(server);
+  const int served = server->wait(std::chrono::seconds(30));  // 10 s after the last message
+  EXPECT_EQ(served, 0) << "fleet serve did not end by --idle-exit (-1) or failed:\n" << text_of(serve_log);
+  server.reset();
+
+  ASSERT_EQ(run.states.size(), frames_->size() + 1);
+  EXPECT_EQ(waiting(), "0") << "messages the central map never acknowledged";
+  const auto want = cbostm::test::map_rows(node_map), got = cbostm::test::map_rows(central);
+  EXPECT_EQ(want.frames.size(), frames_->size() + 1) << "every frame in the node's map, the skipped one too";
+  EXPECT_GE(want.observations.size(), frames_->size());
+  EXPECT_EQ(got.frames, want.frames);
+  EXPECT_EQ(got.observations, want.observations);
+  EXPECT_EQ(got.alerts, want.alerts);
+  EXPECT_EQ(got.evidence, want.evidence);
+  EXPECT_EQ(cbostm::test::one(central, "SELECT count(*) FROM frames WHERE status = 'skipped'"), "1");
+  EXPECT_EQ(cbostm::test::one(central, "SELECT count(*) FROM fleet_rejected"), "0");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::printf("cbostm_node ~publish: central map frames %zu/%zu, observations %zu/%zu, alerts %zu/%zu, evidence "
+              "%zu/%zu (central/node), outbox %s, %.1f s\n",
+              got.frames.size(), want.frames.size(), got.observations.size(), want.observations.size(),
+              got.alerts.size(), want.alerts.size(), got.evidence.size(), want.evidence.size(), waiting().c_str(),
+              seconds);
+  EXPECT_LT(seconds, 90);
+}
+#endif
 
 }  // namespace

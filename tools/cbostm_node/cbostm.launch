@@ -14,6 +14,7 @@
   <arg name="tf_cache" default="30" />
   <arg name="queue_size" default="2" />
   <arg name="reload_period" default="2" />
+  <arg name="publish" default="" />  <!-- the fleet's broker, mqtt://HOST:PORT (needs robot); empty: none -->
 
   <node pkg="cbostm" type="cbostm_node" name="cbostm" output="screen" respawn="true" respawn_delay="2">
     <param name="site" value="$(arg site)" />
@@ -25,6 +26,7 @@
     <param name="tf_cache" value="$(arg tf_cache)" />
     <param name="queue_size" value="$(arg queue_size)" />
     <param name="reload_period" value="$(arg reload_period)" />
+    <param name="publish" value="$(arg publish)" />
     <remap from="points" to="$(arg points)" />
     <remap from="depth/image" to="$(arg depth_image)" />
     <remap from="depth/compressed" to="$(arg compressed_depth)" />
