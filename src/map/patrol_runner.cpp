@@ -92,17 +92,19 @@ void PatrolRunner::load_references() {
 }
 
 PatrolOutcome PatrolRunner::skip(const std::filesystem::path& frame, double stamp, const std::string& reason) {
-  return skip_key(patrol_frame_key(frame), stamp, reason);
+  return skip_key(patrol_frame_key(frame), stamp, reason, config_.default_robot);
 }
 
 PatrolOutcome PatrolRunner::skip(const StreamFrameInfo& info, const std::string& reason) {
-  return skip_key(info.key, info.stamp, reason);
+  return skip_key(info.key, info.stamp, reason, info.robot.empty() ? config_.default_robot : info.robot);
 }
 
-PatrolOutcome PatrolRunner::skip_key(const std::string& key, double stamp, const std::string& reason) {
+PatrolOutcome PatrolRunner::skip_key(const std::string& key, double stamp, const std::string& reason,
+                                     const std::string& robot) {
   PatrolOutcome out;
   out.status = PatrolOutcome::Status::skipped;
   out.reason = reason;
+  out.robot = robot;
   if (map_.has_frame(key, stamp)) {
     out.status = PatrolOutcome::Status::already_in_map;
     return out;
@@ -110,6 +112,7 @@ PatrolOutcome PatrolRunner::skip_key(const std::string& key, double stamp, const
   MapFrame f;
   f.path = key;
   f.stamp = stamp;
+  f.robot = robot;  // the robot whose frame it was, as far as it is known (the default one else)
   f.status = "skipped";
   f.reason = reason;
   map_.transaction([&] {
@@ -200,11 +203,11 @@ PatrolOutcome PatrolRunner::inspect_and_record(const FrameView& frame, const Eig
   try {
     seen_now = inspector_.inspect(frame, W_T_S);
   } catch (const std::exception& e) {
-    return skip_key(key, stamp, fmt::format("{}: cannot be classified: {}", shown, e.what()));
+    return skip_key(key, stamp, fmt::format("{}: cannot be classified: {}", shown, e.what()), robot);
   }
   if (seen_now.status == FrameInspection::Status::no_templates)
-    return skip_key(key, stamp, fmt::format("{}: {}", shown, seen_now.message));
-  if (!seen_now.ok()) return skip_key(key, stamp, seen_now.message);
+    return skip_key(key, stamp, fmt::format("{}: {}", shown, seen_now.message), robot);
+  if (!seen_now.ok()) return skip_key(key, stamp, seen_now.message, robot);
   std::vector<ObjectInspection>& results = seen_now.objects;
 
   PatrolOutcome out;

@@ -215,6 +215,9 @@ TEST_F(Patrol, FramesFromMemoryAreRecordedLikeFiles) {
   const auto s = from_stream.process(frame, up, away);
   EXPECT_EQ(s.status, cbostm::PatrolOutcome::Status::skipped);
   EXPECT_EQ(one(out / "stream.db", "SELECT reason FROM frames WHERE path = '/camera/depth/points@1'"), s.reason);
+  // ... and as the frame of the robot that sent it, as a processed frame would be.
+  EXPECT_EQ(one(out / "stream.db", "SELECT robot FROM frames WHERE path = '/camera/depth/points@1'"), "r1");
+  EXPECT_EQ(s.robot, "r1");
 }
 
 TEST_F(Patrol, OnAlertRunsACommandWithTheAlertOnStdin) {

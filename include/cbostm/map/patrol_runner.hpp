@@ -82,7 +82,7 @@ class PatrolRunner {
 
  private:
   void restore_tracks();  // the detector as the map has it (at start, and after a failed commit)
-  PatrolOutcome skip_key(const std::string& key, double stamp, const std::string& reason);
+  PatrolOutcome skip_key(const std::string& key, double stamp, const std::string& reason, const std::string& robot);
   // What the map records a frame by, however it came.
   struct FrameRecord {
     std::string key;    // the map's name for it
