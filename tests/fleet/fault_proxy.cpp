@@ -1,5 +1,6 @@
 #include "fault_proxy.hpp"
 
+#include <cmath>
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <list>
 #include <random>
@@ -132,7 +134,10 @@ void FaultProxy::run() {
         l.server = ::socket(AF_INET, SOCK_STREAM, 0);
         sockaddr_in t = loopback(target_port_);
         if (plan.down || ::connect(l.server, reinterpret_cast<sockaddr*>(&t), sizeof t) != 0) l.dead = true;
-        if (std::uniform_real_distribution<double>(0, 1)(rng) < plan.cut_share)
+        // Spaced, not drawn: exactly the share of connections is cut (the first one among them),
+        // so that a run with few connections still has its cuts; where, in bytes, is drawn.
+        const double i = static_cast<double>(accepted_ - 1), keep = 1.0 - plan.cut_share;
+        if (plan.cut_share > 0 && std::floor(i * plan.cut_share + keep) < std::floor((i + 1) * plan.cut_share + keep))
           l.budget = std::uniform_int_distribution<long>(1, static_cast<long>(plan.cut_after_max))(rng);
       }
     }

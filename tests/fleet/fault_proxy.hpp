@@ -14,7 +14,7 @@ namespace cbostm::test {
 
 struct FaultPlan {
   bool down = false;           // new and open connections are closed at once
-  double cut_share = 0.0;      // of the connections accepted, cut after 1..cut_after_max bytes
+  double cut_share = 0.0;      // of the connections accepted (evenly spaced, the first among them), cut after 1..cut_after_max bytes
   std::size_t cut_after_max = 2048;
   double delay = 0.0;          // [s] each chunk is held in each direction
   std::uint64_t seed = 1;
