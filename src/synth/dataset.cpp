@@ -13,6 +13,8 @@
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 
@@ -96,6 +98,42 @@ void write_references(const std::filesystem::path& out, const World& world) {
   }
 }
 
+std::vector<const RobotSetup*> robots_of(const World& world, const std::vector<std::string>& names, const char* what) {
+  std::vector<const RobotSetup*> out;
+  if (names.empty()) {
+    for (const RobotSetup& r : world.robots) out.push_back(&r);
+    return out;
+  }
+  for (const std::string& name : names) {
+    const auto it = std::find_if(world.robots.begin(), world.robots.end(), [&](const RobotSetup& r) { return r.name == name; });
+    if (it == world.robots.end())
+      throw Error(fmt::format("synth: --{}: no robot '{}' (robots r1..r{})", what, name, world.robots.size()));
+    if (std::find(out.begin(), out.end(), &*it) != out.end())
+      throw Error(fmt::format("synth: --{}: robot '{}' listed twice", what, name));
+    out.push_back(&*it);
+  }
+  return out;
+}
+
+std::string describe_robots(const DatasetOptions& o, const World& world) {
+  std::string y;
+  if (!o.train_robots.empty()) y += fmt::format("train_robots: [{}]\n", fmt::join(o.train_robots, ", "));
+  if (!o.test_robots.empty()) y += fmt::format("test_robots: [{}]\n", fmt::join(o.test_robots, ", "));
+  if (o.mount_drift.any()) {
+    y += fmt::format("mount_drift: {{ xyz: {}, rpy_deg: {} }}  # first frame to last, linear in generation order\n",
+                     o.mount_drift.xyz, o.mount_drift.rpy_deg);
+    y += "final_sensor_mounts:  # R_T_S of the last frame; each frame's own is in its truth (sensor_pose)\n";
+    for (const RobotSetup& r : world.robots) {
+      const Eigen::Isometry3d m = drifted_mount(r, o.seed, o.mount_drift, 1.0);
+      const Eigen::Vector3d t = m.translation();
+      const Eigen::Vector3d rpy = rpy_deg_from_rotation(m.linear());
+      y += fmt::format("  {}: {{ xyz: [{:.4f}, {:.4f}, {:.4f}], rpy: [{:.3f}, {:.3f}, {:.3f}] }}\n", r.name, t.x(), t.y(),
+                       t.z(), rpy.x(), rpy.y(), rpy.z());
+    }
+  }
+  return y;
+}
+
 }  // namespace detail
 
 DatasetSummary write_dataset(const DatasetOptions& o) {
@@ -108,17 +146,30 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
   write_file_atomically(o.out / "site.yaml", site_yaml(world));
   detail::write_references(o.out, world);
 
+  const std::vector<const RobotSetup*> train_robots = detail::robots_of(world, o.train_robots, "train-robots");
+  const std::vector<const RobotSetup*> test_robots = detail::robots_of(world, o.test_robots, "test-robots");
+  if (o.mount_drift.xyz < 0.0 || o.mount_drift.xyz > 0.5 || o.mount_drift.rpy_deg < 0.0 || o.mount_drift.rpy_deg > 30.0)
+    throw Error(fmt::format("synth: mount drift {} m, {} deg: expected 0..0.5 m and 0..30 deg", o.mount_drift.xyz,
+                            o.mount_drift.rpy_deg));
+
   DatasetSummary summary;
   summary.objects = world.objects.size();
   summary.robots = o.robots;
+  std::array<std::size_t, 2> split_frames{};
+  for (const Split split : {Split::train, Split::test}) {
+    const int count = split == Split::train ? o.train : o.test;
+    for (const ObjectSetup& object : world.objects)
+      for (const std::string& label : object.labels)
+        if (split != Split::train || label != "obstructed")
+          split_frames[split == Split::train ? 0 : 1] += static_cast<std::size_t>(count);
+  }
+  const std::size_t total_frames = split_frames[0] + split_frames[1];
   std::size_t counter = 0;  // generation order, in every frame name
   for (const Split split : {Split::train, Split::test}) {
     const char* split_name = split == Split::train ? "train" : "test";
     const int count = split == Split::train ? o.train : o.test;
-    std::size_t frames = 0;
-    for (const ObjectSetup& object : world.objects)
-      for (const std::string& label : object.labels)
-        if (split != Split::train || label != "obstructed") frames += static_cast<std::size_t>(count);
+    const std::vector<const RobotSetup*>& robots = split == Split::train ? train_robots : test_robots;
+    const std::size_t frames = split_frames[split == Split::train ? 0 : 1];
     o.progress.begin_phase(split_name, frames);
     for (const ObjectSetup& object : world.objects) {
       for (const std::string& label : object.labels) {
@@ -129,11 +180,17 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
           FrameRequest req;
           req.object = object.id;
           req.label = label;
-          req.robot = world.robots[static_cast<std::size_t>(i) % world.robots.size()].name;
+          const RobotSetup& robot = *robots[static_cast<std::size_t>(i) % robots.size()];
+          req.robot = robot.name;
           req.seed = mix_seed(stream, static_cast<std::uint64_t>(i));
           req.split = split;
           // Train frames take the label's set-ups in turn, each robot seeing every one.
-          if (split == Split::train) req.variant = i / static_cast<int>(world.robots.size());
+          if (split == Split::train) req.variant = i / static_cast<int>(robots.size());
+          if (o.mount_drift.any())
+            req.R_T_S_true = drifted_mount(robot, o.seed, o.mount_drift,
+                                                   total_frames > 1 ? static_cast<double>(counter) /
+                                                                          static_cast<double>(total_frames - 1)
+                                                                    : 0.0);
           req.stamp = o.start_stamp + 2.0 * static_cast<double>(counter);
           req.sensor = o.sensor;
           req.person_probability = o.person_probability;
@@ -198,6 +255,7 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
       "seed: {}\ntrain_per_label: {}\ntest_per_label: {}\nscenes: [{}]\nrobots: {}\n"
       "person_probability: {}\nclutter_probability: {}\n",
       o.seed, o.train, o.test, fmt::join(o.scenes, ", "), o.robots, o.person_probability, o.clutter_probability);
+  info += detail::describe_robots(o, world);
   write_file_atomically(o.out / "synth.yaml",
                         info + detail::describe_options(o.areas, o.occluders) + detail::describe(o.sensor, world));
   return summary;

@@ -445,7 +445,7 @@ SynthFrame render_object_frame(const World& world, const FrameRequest& req) {
   const Eigen::Isometry3d W_T_R_believed = W_T_R_true *
                                            at(n.localisation_xy * gauss(rng), n.localisation_xy * gauss(rng), 0.0) *
                                            rz_deg(n.localisation_yaw_deg * gauss(rng));
-  const Eigen::Isometry3d W_T_S_true = W_T_R_true * robot.R_T_S_true;
+  const Eigen::Isometry3d W_T_S_true = W_T_R_true * req.R_T_S_true.value_or(robot.R_T_S_true);
 
   if (line_of_sight) {
     // Its own stream: the number of placements tried does not shift the sensor noise.

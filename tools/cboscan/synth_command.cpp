@@ -11,6 +11,8 @@
 #include <chrono>
 #include <optional>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 namespace cboscan {
 namespace {
@@ -38,15 +40,34 @@ struct SynthOptions {
   std::string areas = "standard";
   std::string occluders = "in-area";
   std::string occluder_distance;  // MIN,MAX [m]; line-of-sight only
+  std::string train_robots, test_robots;  // comma-separated names
+  std::string mount_bias;                 // XYZ_M,RPY_DEG standard deviations
+  std::string mount_drift;                // XYZ_M,RPY_DEG over the dataset
 };
 
-std::vector<std::string> split_list(const std::string& s) {
+std::vector<std::string> split_list(const std::string& s, const char* option = "scenes") {
   std::vector<std::string> out;
   std::stringstream in(s);
   for (std::string item; std::getline(in, item, ',');)
     if (!item.empty()) out.push_back(item);
-  if (out.empty()) throw cbostm::Error("synth: --scenes: empty list");
+  if (out.empty()) throw cbostm::Error(fmt::format("synth: --{}: empty list", option));
   return out;
+}
+
+// "A,B" in metres and degrees (--mount-bias, --mount-drift).
+std::pair<double, double> metres_and_degrees(const std::string& text, const char* option) {
+  std::istringstream in(text);
+  double xyz = 0, rpy = 0;
+  char comma = 0;
+  if (!(in >> xyz >> comma >> rpy) || comma != ',' || !(in >> std::ws).eof() || xyz < 0 || rpy < 0)
+    throw cbostm::Error(fmt::format("synth: --{} '{}': expected XYZ_M,RPY_DEG (two numbers >= 0), e.g. 0.02,2", option, text));
+  return {xyz, rpy};
+}
+
+cbostm::synth::PoseNoise pose_noise_from(const SynthOptions& o) {
+  cbostm::synth::PoseNoise n;
+  if (!o.mount_bias.empty()) std::tie(n.extrinsic_xyz, n.extrinsic_rpy_deg) = metres_and_degrees(o.mount_bias, "mount-bias");
+  return n;
 }
 
 cbostm::synth::SensorModel sensor_from(const SynthOptions& o) {
@@ -90,6 +111,9 @@ void run(const SynthOptions& o) {
     p.train = o.train;
     p.scenes = split_list(o.scenes);
     p.robots = o.robots;
+    p.noise = pose_noise_from(o);
+    if (!o.train_robots.empty() || !o.test_robots.empty() || !o.mount_drift.empty())
+      throw cbostm::Error("synth: --train-robots, --test-robots and --mount-drift apply to datasets, not --patrol");
     p.force = o.force;
     p.sensor = sensor_from(o);
     p.visit_seconds = o.visit_seconds;
@@ -112,6 +136,11 @@ void run(const SynthOptions& o) {
   d.test = o.test;
   d.scenes = split_list(o.scenes);
   d.robots = o.robots;
+  d.noise = pose_noise_from(o);
+  if (!o.train_robots.empty()) d.train_robots = split_list(o.train_robots, "train-robots");
+  if (!o.test_robots.empty()) d.test_robots = split_list(o.test_robots, "test-robots");
+  if (!o.mount_drift.empty())
+    std::tie(d.mount_drift.xyz, d.mount_drift.rpy_deg) = metres_and_degrees(o.mount_drift, "mount-drift");
   d.preview = o.preview;
   d.force = o.force;
   d.sensor = sensor_from(o);
@@ -177,6 +206,13 @@ void add_synth_command(CLI::App& app) {
       ->check(CLI::IsMember({"in-area", "line-of-sight"}));
   cmd->add_option("--occluder-distance", o->occluder_distance,
                   "Line-of-sight: MIN,MAX metres from the wall face to the occluder (default 0.2,0.6; up to 1.5)");
+  cmd->add_option("--train-robots", o->train_robots,
+                  "Comma-separated robots whose frames make train/ (default all): templates from one robot");
+  cmd->add_option("--test-robots", o->test_robots, "Comma-separated robots whose frames make test/ (default all)");
+  cmd->add_option("--mount-bias", o->mount_bias,
+                  "XYZ_M,RPY_DEG: standard deviations of each robot's fixed sensor-mount error (default 0.01,1)");
+  cmd->add_option("--mount-drift", o->mount_drift,
+                  "XYZ_M,RPY_DEG: how far each robot's mount wanders from the first frame to the last (default none)");
   cmd->callback([o] { run(*o); });
 }
 

@@ -10,6 +10,7 @@
 // and patrol streams for the semantic map: time-ordered visits of the robots to the objects whose
 // states change at known times.
 #include <cbostm/core/progress.hpp>
+#include <cbostm/synth/mount_drift.hpp>
 #include <cbostm/synth/sensor_model.hpp>
 #include <cbostm/viz/depth_colour.hpp>
 #include <cbostm/synth/world.hpp>
@@ -29,6 +30,10 @@ struct DatasetOptions {
   int test = 20;
   std::vector<std::string> scenes = {"door", "window", "extinguisher"};  // models, see standard_world
   int robots = 3;          // frames of each label are spread evenly over r1..rN
+  // The robots whose frames make each split (names r1..rN; empty = all of them): templates from
+  // one robot and tests from the others (`--train-robots r1 --test-robots r2,r3`).
+  std::vector<std::string> train_robots, test_robots;
+  MountDrift mount_drift;  // none by default; noise.extrinsic_* set the fixed bias
   bool preview = false;
   viz::DepthColourScale preview_scale;  // one colour per depth over the whole dataset (0.5-8 m)
   bool force = false;      // write into a directory that is not empty

@@ -154,6 +154,9 @@ struct FrameRequest {
   double person_probability = 0.1;   // someone walks by (test split only)
   double clutter_probability = 0.3;  // a box left on the floor near the object
   OccluderOptions occluders;         // where an obstructed extinguisher's occluder stands
+  // The mount (R_T_S) to render with instead of the robot's R_T_S_true: a mount drifting over a
+  // dataset (MountDrift). The frame's W_T_S still uses the nominal mount, as a robot's would.
+  std::optional<Eigen::Isometry3d> R_T_S_true;
 };
 
 // Renders what `robot` sees at the object's stop: the whole world with the other objects in random
