@@ -4,6 +4,7 @@
 #include <cbostm/match/site.hpp>
 
 #include <algorithm>
+#include <map>
 #include <unordered_map>
 
 namespace cbostm {
@@ -124,6 +125,22 @@ MetricsReport compute_metrics(const std::vector<Prediction>& predictions,
 
   MetricsReport report;
   for (const Tally& t : tallies) report.models.push_back(finish(t, report));
+
+  std::map<std::string, std::vector<Prediction>> by_robot;
+  for (const Prediction& p : predictions)
+    if (!p.robot.empty()) by_robot[p.robot].push_back(p);
+  if (by_robot.size() >= 2) {
+    for (auto& [robot, mine] : by_robot) {
+      for (Prediction& p : mine) p.robot.clear();  // one level: no robots within a robot
+      // Its warnings are left out: a label one robot never saw is no finding.
+      MetricsReport alone = compute_metrics(mine, label_order, max_labels);
+      RobotMetrics r{robot, {}};
+      for (const ModelMetrics& whole : report.models)
+        for (ModelMetrics& m : alone.models)
+          if (m.model == whole.model) r.models.push_back(std::move(m));
+      report.robots.push_back(std::move(r));
+    }
+  }
   return report;
 }
 

@@ -30,6 +30,15 @@ void pose_json(JsonWriter& w, const ModelPoseMetrics& p) {
   w.end_object();
 }
 
+// support, accuracy, precision, recall, f1 of a model (or of one robot's frames of it).
+void model_figures_json(JsonWriter& w, const ModelMetrics& m) {
+  w.key("support").value(m.support);
+  w.key("accuracy").value(m.accuracy);
+  w.key("precision").value(m.precision);
+  w.key("recall").value(m.recall);
+  w.key("f1").value(m.f1);
+}
+
 }  // namespace
 
 std::string metrics_json(const MetricsReport& report) {
@@ -47,11 +56,7 @@ std::string metrics_json(const MetricsReport& report) {
       w.end_array();
     }
     w.end_array();
-    w.key("support").value(m.support);
-    w.key("accuracy").value(m.accuracy);
-    w.key("precision").value(m.precision);
-    w.key("recall").value(m.recall);
-    w.key("f1").value(m.f1);
+    model_figures_json(w, m);
     w.key("per_label").begin_object();
     for (const LabelMetrics& l : m.per_label) {
       w.key(l.label).begin_object();
@@ -69,6 +74,19 @@ std::string metrics_json(const MetricsReport& report) {
     w.end_object();
   }
   w.end_object();
+  if (!report.robots.empty()) {
+    w.key("robots").begin_object();
+    for (const RobotMetrics& r : report.robots) {
+      w.key(r.robot).begin_object();
+      for (const ModelMetrics& m : r.models) {
+        w.key(m.model).begin_object();
+        model_figures_json(w, m);
+        w.end_object();
+      }
+      w.end_object();
+    }
+    w.end_object();
+  }
   w.key("warnings").begin_array();
   for (const auto& warning : report.warnings) w.value(warning);
   w.end_array();

@@ -5,6 +5,7 @@
 #include "eval/metrics_tables.hpp"
 #include "eval/table.hpp"
 
+#include <algorithm>
 #include <string>
 
 namespace cbostm {
@@ -48,6 +49,25 @@ Table summary_table(const MetricsReport& report) {
   return t;
 }
 
+Table robot_table(const MetricsReport& report) {
+  Table t;
+  t.header.push_back("Robot");
+  t.right.push_back(false);
+  for (const ModelMetrics& m : report.models) {
+    t.header.push_back(m.model + " (%)");
+    t.right.push_back(true);
+  }
+  for (const RobotMetrics& r : report.robots) {
+    std::vector<std::string> row{r.robot};
+    for (const ModelMetrics& whole : report.models) {
+      const auto it = std::find_if(r.models.begin(), r.models.end(), [&](const ModelMetrics& m) { return m.model == whole.model; });
+      row.push_back(it == r.models.end() ? "-" : percent(it->accuracy) + " (" + std::to_string(it->support) + ")");
+    }
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
 }  // namespace eval
 
 std::string metrics_tables(const MetricsReport& report) {
@@ -62,6 +82,10 @@ std::string metrics_tables(const MetricsReport& report) {
   }
   out += "Results per model\n\n";
   out += eval::summary_table(report).text();
+  if (!report.robots.empty()) {
+    out += "\nAccuracy per robot (frames in brackets)\n\n";
+    out += eval::robot_table(report).text();
+  }
   if (!report.pose.empty()) {
     out += "\nPose errors per model (median / 95th percentile / max over the frames with a pose)\n\n";
     out += eval::pose_table(report.pose).text();

@@ -230,13 +230,16 @@ void write_predictions_csv(const std::filesystem::path& path, const std::vector<
   auto number = [](double v) { return std::isnan(v) ? std::string() : fmt::format("{}", v); };
   const bool sight = std::any_of(predictions.begin(), predictions.end(),
                                  [](const Prediction& p) { return !std::isnan(p.hidden_share); });
+  const bool robots = std::any_of(predictions.begin(), predictions.end(), [](const Prediction& p) { return !p.robot.empty(); });
   std::string text = "file,object,model,truth,predicted,score";
+  if (robots) text += ",robot";
   if (sight) text += ",seen_share,hidden_share";
   if (!poses.empty()) text += ",pose,pose_reason,fitness,angle_deg,position_error_m,rotation_error_deg,angle_error_deg";
   text += '\n';
   for (const Prediction& p : predictions) {
     text += csv_field(p.file) + ',' + csv_field(p.object) + ',' + csv_field(p.model) + ',' + csv_field(p.truth) +
             ',' + csv_field(p.predicted) + ',' + number(p.score);
+    if (robots) text += ',' + csv_field(p.robot);
     if (sight) text += ',' + number(p.seen_share) + ',' + number(p.hidden_share);
     if (!poses.empty()) {
       const auto it = pose_of.find(p.file);

@@ -125,6 +125,11 @@ void write_report(const std::filesystem::path& dir, const MetricsReport& report,
     md += escaped(eval::summary_table(report)).markdown() + "\n";
     md += "Accuracy is the share of correct predictions; precision, recall and F1 are unweighted means over the "
           "labels of the model, so a rare label counts as much as a common one.\n\n";
+    if (!report.robots.empty()) {
+      md += "### Accuracy per robot\n\nEach robot's frames alone (their number in brackets): templates recorded by "
+            "one robot should serve the others as well as their own.\n\n";
+      md += escaped(eval::robot_table(report)).markdown() + "\n";
+    }
   }
 
   for (std::size_t i = 0; i < report.models.size(); ++i) {

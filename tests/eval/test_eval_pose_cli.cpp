@@ -59,7 +59,7 @@ TEST(EvalPoseCli, SynthDoorAndBoxGetPoseErrors) {
 
   // Per frame in predictions.csv, which `cboscan metrics` still reads.
   const std::string csv = slurp(out / "predictions.csv");
-  EXPECT_THAT(csv, HasSubstr("score,seen_share,hidden_share,pose,pose_reason,fitness,angle_deg,position_error_m,rotation_error_deg,"
+  EXPECT_THAT(csv, HasSubstr("score,robot,seen_share,hidden_share,pose,pose_reason,fitness,angle_deg,position_error_m,rotation_error_deg,"
                              "angle_error_deg\n"));
   EXPECT_THAT(slurp(out / "report.md"), HasSubstr("## Pose errors"));
   ASSERT_EQ(run("metrics '" + (out / "predictions.csv").string() + "'", dir), 0) << slurp(dir / "stderr.txt");

@@ -287,5 +287,51 @@ TEST(Metrics, EmptyLabelIsAnError) {
   }
 }
 
+// Per robot: each robot's frames scored alone, robots in name order, models in the report's order;
+// none with a single robot, and a label one robot never saw adds no warning.
+TEST(Metrics, PerRobotFiguresScoreEachRobotsFramesAlone) {
+  std::vector<Prediction> p;
+  auto add = [&](const char* robot, const char* model, const char* truth, const char* predicted) {
+    Prediction x;
+    x.model = model;
+    x.truth = truth;
+    x.predicted = predicted;
+    x.robot = robot;
+    p.push_back(x);
+  };
+  add("r3", "door", "closed", "closed");
+  add("r3", "door", "open_90", "closed");
+  add("r2", "door", "closed", "closed");
+  add("r2", "door", "open_90", "open_90");
+  add("r2", "window", "open", "open");
+  add("r3", "door", "closed", "closed");
+  add("r3", "door", "open_90", "open_90");
+  const MetricsReport r = compute_metrics(p);
+  ASSERT_EQ(r.models.size(), 2u);
+  EXPECT_NEAR(r.models[0].accuracy, 5.0 / 6.0, kEps);
+  ASSERT_EQ(r.robots.size(), 2u);
+  EXPECT_EQ(r.robots[0].robot, "r2");
+  EXPECT_EQ(r.robots[1].robot, "r3");
+  ASSERT_EQ(r.robots[0].models.size(), 2u);
+  EXPECT_EQ(r.robots[0].models[0].model, "door");
+  EXPECT_NEAR(r.robots[0].models[0].accuracy, 1.0, kEps);
+  EXPECT_EQ(r.robots[0].models[1].model, "window");
+  ASSERT_EQ(r.robots[1].models.size(), 1u);  // r3 saw no window
+  EXPECT_NEAR(r.robots[1].models[0].accuracy, 0.75, kEps);
+  EXPECT_EQ(r.robots[1].models[0].support, 4u);
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+
+  const std::string json = metrics_json(r);
+  EXPECT_NE(json.find("\"robots\":{\"r2\":{\"door\":{\"support\":2,\"accuracy\":1"), std::string::npos) << json;
+  const std::string text = metrics_tables(r);
+  EXPECT_NE(text.find("Accuracy per robot"), std::string::npos) << text;
+  EXPECT_NE(text.find("75.00 (4)"), std::string::npos) << text;
+  EXPECT_NE(text.find("-"), std::string::npos);
+
+  for (Prediction& x : p) x.robot = "r1";
+  EXPECT_TRUE(compute_metrics(p).robots.empty());
+  EXPECT_EQ(metrics_json(compute_metrics(p)).find("robots"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace cbostm

@@ -27,6 +27,7 @@ struct Prediction {
   std::string runner_up = {};
   double runner_up_score = std::numeric_limits<double>::quiet_NaN();
   double threshold = std::numeric_limits<double>::quiet_NaN();
+  std::string robot = {};  // whose frame it was (its truth's `robot:`); empty where not known
 };
 
 // All fractions in [0, 1].
@@ -45,8 +46,16 @@ struct ModelMetrics {
   std::vector<LabelMetrics> per_label;  // labels order
 };
 
+// The figures of one robot's frames alone, to see whether templates from one robot serve another.
+struct RobotMetrics {
+  std::string robot;
+  std::vector<ModelMetrics> models;  // the models its frames show, in the report's order
+};
+
 struct MetricsReport {
   std::vector<ModelMetrics> models;
+  // Per robot, in name order; empty unless the predictions name at least two robots.
+  std::vector<RobotMetrics> robots;
   std::vector<std::string> warnings;  // every 0/0 reported as 0, by model and label
   // Pose errors per model (compute_pose_metrics), for the models whose test truth carries a pose
   // or an angle; empty when nothing was scored. Filled by the caller (cboscan eval).
@@ -93,7 +102,7 @@ inline constexpr std::size_t kMaxLabelsPerModel = 256;
 // Atomic: the file appears complete or not at all.
 void write_predictions_csv(const std::filesystem::path& path,
                            const std::vector<Prediction>& predictions);
-// When a prediction has them, the columns seen_share and hidden_share follow the score.
+// When a prediction has them, the column robot, then seen_share and hidden_share, follow the score.
 // The same, and when `poses` is not empty the columns pose (yes/no), pose_reason, fitness,
 // angle_deg, position_error_m, rotation_error_deg, angle_error_deg, from the observation with the
 // same file (empty fields for frames without one, and for values that do not apply).
