@@ -18,6 +18,8 @@
 //                      free space, at the door cell's finest edge (0.186 m) and at 0.05 m
 //   cbostm_classify    the whole classify of one object (SiteClassifier::classify, only = door)
 //   cbostm_classify_6  classify of all six objects of the site from one frame
+//   cbostm_register    registration of the frame to the door's static surroundings (issue 16)
+//   cbostm_register_classify  the same, then classify at the corrected pose
 //   cbostm_inspect     the one-frame API on the owning Frame (Inspector::inspect, only = door)
 //   cbostm_inspect_view_pcl       the same from a FrameView over pcl::PointCloud<PointXYZ>'s memory
 //   cbostm_inspect_view_xyzrgb    ... over a ROS depth driver's XYZRGB PointCloud2 (32-byte points:
@@ -37,6 +39,7 @@
 #include <cbostm/match/site.hpp>
 #include <cbostm/synth/world.hpp>
 #include <cbostm/match/template_store.hpp>
+#include <cbostm/pose/static_registration.hpp>
 
 #include <benchmark/benchmark.h>
 #include <pcl/common/transforms.h>
@@ -73,6 +76,7 @@ struct Fixture {
   std::unique_ptr<cbostm::TemplateStore> store;
   std::unique_ptr<cbostm::SiteClassifier> classifier;
   std::unique_ptr<cbostm::Inspector> inspector;
+  std::unique_ptr<cbostm::StaticRegistration> registration;  // the door's static surroundings
   cbostm::Frame frame;
   pcl::PointCloud<pcl::PointXYZ> cloud;  // the same frame as a PCL user holds it
   std::vector<std::byte> xyzrgb;         // and as the data of PointCloud2 messages
@@ -87,6 +91,7 @@ struct Fixture {
     site = cbostm::load_site(dir / "site.yaml");
     store = std::make_unique<cbostm::TemplateStore>(dir / "templates");
     std::uint64_t seed = 100;
+    cbostm::StaticReferenceBuilder surroundings(site.object(kObject).area);
     for (const auto& o : site.objects)
       for (const auto& label : o.labels) {
         if (label == "obstructed") continue;  // inferred by elimination, never recorded
@@ -98,8 +103,10 @@ struct Fixture {
           req.split = Split::train;
           const auto f = cbostm::synth::render_object_frame(world, req);
           (void)store->add(cbostm::record_template(f.frame, f.frame.W_T_S, o, label, "r1", "2026-12-12T00:00:00Z"));
+          if (o.id == kObject) surroundings.add(f.frame, f.frame.W_T_S);
         }
       }
+    registration = std::make_unique<cbostm::StaticRegistration>(site.object(kObject).area, surroundings.build());
     classifier = std::make_unique<cbostm::SiteClassifier>(site, *store);
     inspector = std::make_unique<cbostm::Inspector>(site, *store);
     FrameRequest req;
@@ -491,6 +498,33 @@ void BM_cbostm_classify(benchmark::State& state) {
   frame_counters(state, f);
 }
 
+// Registration to the door's static surroundings (docs/registration.md) alone, and followed by the
+// classify at the corrected pose: the cost of issue 16's correction beside cbostm_classify.
+void BM_cbostm_register(benchmark::State& state) {
+  Fixture& f = fixture();
+  bool applied = false;
+  for (auto _ : state) {
+    const cbostm::FrameRegistration r = f.registration->register_frame(f.frame, f.frame.W_T_S, nullptr);
+    applied = r.applied;
+    benchmark::DoNotOptimize(applied);
+  }
+  if (!applied) return state.SkipWithError("the door's frame was not registered");
+  frame_counters(state, f);
+}
+
+void BM_cbostm_register_classify(benchmark::State& state) {
+  Fixture& f = fixture();
+  std::string label;
+  for (auto _ : state) {
+    const cbostm::FrameRegistration r = f.registration->register_frame(f.frame, f.frame.W_T_S, nullptr);
+    const auto c = f.classifier->classify(f.frame, r.W_T_S, std::string(kObject));
+    label = c.front().label;
+    benchmark::DoNotOptimize(label);
+  }
+  if (label != "closed") return state.SkipWithError(("classified the closed door as " + label).c_str());
+  frame_counters(state, f);
+}
+
 void BM_cbostm_classify_6(benchmark::State& state) {
   Fixture& f = fixture();
   std::size_t seen = 0;
@@ -585,6 +619,8 @@ BENCHMARK(BM_estimate_intrinsics)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_lazy_rows_signature)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_classify)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_classify_6)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_register)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_cbostm_register_classify)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_inspect)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_inspect_view_pcl)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_cbostm_inspect_view_xyzrgb)->Unit(benchmark::kMicrosecond);

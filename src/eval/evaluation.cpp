@@ -6,6 +6,7 @@
 #include <cbostm/core/error.hpp>
 #include <cbostm/eval/dataset.hpp>
 #include <cbostm/eval/pose_truth.hpp>
+#include <cbostm/eval/registration_metrics.hpp>
 #include <cbostm/inspector.hpp>
 #include <cbostm/io/depth_image.hpp>
 #include <cbostm/io/frame_io.hpp>
@@ -17,10 +18,13 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
+
 #include <algorithm>
 #include <map>
 #include <mutex>
 #include <thread>
+#include <tuple>
 
 namespace cbostm {
 namespace {
@@ -75,21 +79,92 @@ DatasetFrame load_dataset_frame(const std::filesystem::path& file, const Site& s
   return f;
 }
 
-std::vector<Template> record_train_split(const std::filesystem::path& dataset, const Site& site,
-                                         const EvaluationOptions& options, unsigned jobs) {
+// The mean of small rigid motions: rotation vectors and translations averaged.
+Eigen::Isometry3d mean_motion(const std::vector<Eigen::Isometry3d>& motions) {
+  Eigen::Vector3d w = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
+  for (const Eigen::Isometry3d& m : motions) {
+    const Eigen::AngleAxisd aa(m.linear());
+    w += aa.angle() * aa.axis();
+    t += m.translation();
+  }
+  Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
+  if (motions.empty()) return M;
+  w /= static_cast<double>(motions.size());
+  M.translation() = t / static_cast<double>(motions.size());
+  if (w.norm() > 0.0) M.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  return M;
+}
+
+// Position [m] and rotation [deg] of the motion from `truth` to `estimate`.
+std::pair<double, double> pose_error(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& estimate) {
+  const Eigen::Isometry3d d = truth.inverse() * estimate;
+  return {(estimate.translation() - truth.translation()).norm(), Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI};
+}
+
+// Templates recorded from train/ and, with register_frames, each object's static reference (built
+// from its train frames, which are then recorded corrected) and where that reference sits against
+// the truth (the mean of corrected * true^-1 over the frames with a true sensor pose).
+struct RecordedSplit {
+  std::vector<Template> templates;
+  std::map<std::string, std::shared_ptr<const StaticRegistration>> registration;
+  std::map<std::string, Eigen::Isometry3d> reference_offset;
+};
+
+RecordedSplit record_train_split(const std::filesystem::path& dataset, const Site& site,
+                                 const EvaluationOptions& options, unsigned jobs) {
   const auto train = list_split(dataset, "train", site);
   if (train.empty()) throw Error(fmt::format("{}: no frames under train/ and no template store given", dataset.string()));
-  std::vector<Template> templates(train.size());
+  RecordedSplit out;
+  std::vector<Eigen::Isometry3d> correction(train.size(), Eigen::Isometry3d::Identity());
+  if (options.register_frames) {
+    std::vector<std::string> objects;
+    std::map<std::string, std::vector<std::size_t>> frames_of;
+    for (std::size_t i = 0; i < train.size(); ++i) {
+      if (!frames_of.count(train[i].object_id)) objects.push_back(train[i].object_id);
+      frames_of[train[i].object_id].push_back(i);
+    }
+    std::vector<std::shared_ptr<const StaticRegistration>> made(objects.size());
+    std::vector<std::optional<Eigen::Isometry3d>> offset(objects.size());
+    ProgressGuard progress(options.progress, "static references", train.size());
+    util::parallel_for(objects.size(), jobs, [&](std::size_t k) {
+      const ObjectSpec& object = site.object(objects[k]);
+      const std::vector<std::size_t>& mine = frames_of[objects[k]];
+      StaticReferenceBuilder builder(object.area, options.registration);
+      std::vector<Eigen::Isometry3d> believed;
+      for (std::size_t i : mine) {
+        const DatasetFrame f = load_dataset_frame(train[i].file, site);
+        builder.add(f.frame, f.W_T_S);
+        believed.push_back(f.W_T_S);
+        progress.item(relative_to(train[i].file, dataset));
+      }
+      std::vector<Eigen::Isometry3d> corr;
+      StaticReference ref = builder.build(&corr);
+      std::vector<Eigen::Isometry3d> errors;
+      for (std::size_t j = 0; j < mine.size(); ++j) {
+        correction[mine[j]] = corr[j];
+        const PoseTruth truth = read_pose_truth(truth_sidecar_of(train[mine[j]].file));
+        if (truth.W_T_S && !ref.empty())
+          errors.push_back(corr[j] * believed[j] * truth.W_T_S->inverse());
+      }
+      if (!errors.empty()) offset[k] = mean_motion(errors);
+      made[k] = std::make_shared<const StaticRegistration>(object.area, std::move(ref), options.registration);
+    });
+    for (std::size_t k = 0; k < objects.size(); ++k) {
+      out.registration[objects[k]] = made[k];
+      if (offset[k]) out.reference_offset[objects[k]] = *offset[k];
+    }
+  }
+  out.templates.resize(train.size());
   ProgressGuard progress(options.progress, "recording", train.size());
   util::parallel_for(train.size(), jobs, [&](std::size_t i) {
     const DatasetFrame f = load_dataset_frame(train[i].file, site);
-    templates[i] = record_template(f.frame, f.W_T_S, site.object(train[i].object_id), train[i].label, "",
-                                   options.recorded_at);
-    templates[i].source = relative_to(train[i].file, dataset);
-    progress.item(templates[i].source);
+    out.templates[i] = record_template(f.frame, correction[i] * f.W_T_S, site.object(train[i].object_id),
+                                       train[i].label, "", options.recorded_at);
+    out.templates[i].source = relative_to(train[i].file, dataset);
+    progress.item(out.templates[i].source);
   });
-  attach_dataset_references(dataset, templates);
-  return templates;
+  attach_dataset_references(dataset, out.templates);
+  return out;
 }
 
 // OUT/misread/NNN_<object>.png for the first frames read wrong (in the predictions' order); the
@@ -138,12 +213,18 @@ Evaluation evaluate_dataset(const std::filesystem::path& dataset, const Evaluati
   Evaluation ev;
   ev.dataset = dataset;
   ev.site = site_ptr;
+  if (options.register_frames && options.templates)
+    throw Error(fmt::format("{}: registering frames needs the templates recorded from train/ (with their static "
+                            "references), not a store given",
+                            dataset.string()));
+  RecordedSplit recorded;
   if (options.templates) {
     TemplateStore store(*options.templates);
     store.refresh(site);
     ev.templates = store.all();
   } else {
-    ev.templates = record_train_split(dataset, site, options, jobs);
+    recorded = record_train_split(dataset, site, options, jobs);
+    ev.templates = std::move(recorded.templates);
     ev.recorded = true;
   }
   ev.inspector = std::make_shared<const Inspector>(site, ev.templates);
@@ -163,6 +244,37 @@ Evaluation evaluate_dataset(const std::filesystem::path& dataset, const Evaluati
 
   ev.predictions.resize(test.size());
   std::vector<std::optional<PoseObservation>> pose_of(test.size());
+  std::vector<std::optional<RegistrationObservation>> registration_of(test.size());
+  // Registration goes first, robot by robot in the order the frames were taken, each robot's
+  // mount estimate from its earlier frames standing where a frame's static part says little.
+  std::vector<std::optional<FrameRegistration>> registered(test.size());
+  if (!recorded.registration.empty()) {
+    std::map<std::string, std::vector<std::size_t>> frames_of_robot;
+    for (std::size_t i = 0; i < test.size(); ++i) {
+      if (!recorded.registration.count(test[i].object_id)) continue;
+      frames_of_robot[read_pose_truth(truth_sidecar_of(test[i].file)).robot].push_back(i);
+    }
+    std::vector<std::vector<std::size_t>*> robots;
+    for (auto& [robot, frames] : frames_of_robot) {
+      std::sort(frames.begin(), frames.end(),
+                [&](std::size_t a, std::size_t b) { return test[a].file.filename() < test[b].file.filename(); });
+      robots.push_back(&frames);
+    }
+    ProgressGuard progress(options.progress, "registering", test.size());
+    util::parallel_for(robots.size(), jobs, [&](std::size_t k) {
+      MountBiasEstimator mount(options.registration);
+      for (std::size_t i : *robots[k]) {
+        const DatasetFrame f = load_dataset_frame(test[i].file, site);
+        const MountPrior prior = mount.prior();
+        FrameRegistration fr =
+            recorded.registration.at(test[i].object_id)->register_frame(f.frame, f.W_T_S, &prior);
+        mount.add(fr, f.W_T_S);
+        registered[i] = std::move(fr);
+        progress.item(relative_to(test[i].file, dataset));
+      }
+    });
+  }
+
   {
     ProgressGuard progress(options.progress, "classifying", test.size());
     util::parallel_for(test.size(), jobs, [&](std::size_t i) {
@@ -172,14 +284,39 @@ Evaluation evaluate_dataset(const std::filesystem::path& dataset, const Evaluati
       // from the true sensor pose.
       const auto& mine = inspector.classifier().matcher(obj.id)->templates();
       const bool posed = std::any_of(mine.begin(), mine.end(), [](const Template* t) { return !t->reference.empty(); });
-      const PoseTruth truth = posed ? read_pose_truth(truth_sidecar_of(test[i].file)) : PoseTruth{};
+      // The sidecar names the robot (per-robot figures) and, for objects with a reference, the pose.
+      const PoseTruth truth = read_pose_truth(truth_sidecar_of(test[i].file));
       InspectOptions how;
       how.object = obj.id;
       if (options.sensor_truth && truth.W_T_S) how.pose_W_T_S = *truth.W_T_S;
-      const FrameInspection r = inspector.inspect(f.frame, f.W_T_S, how);
+      Eigen::Isometry3d W_T_S = f.W_T_S;
+      if (registered[i]) {
+        const FrameRegistration& fr = *registered[i];
+        W_T_S = fr.W_T_S;
+        RegistrationObservation seen;
+        seen.file = relative_to(test[i].file, dataset);
+        seen.object = obj.id;
+        seen.robot = truth.robot;
+        seen.applied = fr.applied;
+        seen.reason = fr.reason;
+        seen.fitness = fr.fitness;
+        seen.fixed_directions = fr.fixed_directions;
+        if (truth.W_T_S) {
+          std::tie(seen.position_before, seen.rotation_before_deg) = pose_error(*truth.W_T_S, f.W_T_S);
+          std::tie(seen.position_after, seen.rotation_after_deg) = pose_error(*truth.W_T_S, W_T_S);
+          if (const auto E = recorded.reference_offset.find(obj.id); E != recorded.reference_offset.end()) {
+            const Eigen::Isometry3d where = E->second * *truth.W_T_S;
+            std::tie(seen.position_before_ref, seen.rotation_before_ref_deg) = pose_error(where, f.W_T_S);
+            std::tie(seen.position_after_ref, seen.rotation_after_ref_deg) = pose_error(where, W_T_S);
+          }
+        }
+        registration_of[i] = std::move(seen);
+      }
+      const FrameInspection r = inspector.inspect(f.frame, W_T_S, how);
       const ObjectInspection& o = r.objects.front();  // the one object asked for, always classified
       Prediction& p = ev.predictions[i];
       p = {relative_to(test[i].file, dataset), obj.id, obj.model, test[i].label, o.label, o.match.score};
+      p.robot = truth.robot;
       p.runner_up = o.match.runner_up;
       if (!o.match.runner_up.empty()) p.runner_up_score = o.match.runner_up_score;
       p.threshold = o.match.threshold;
@@ -202,6 +339,8 @@ Evaluation evaluate_dataset(const std::filesystem::path& dataset, const Evaluati
   }
   for (auto& o : pose_of)
     if (o) ev.poses.push_back(std::move(*o));
+  for (auto& o : registration_of)
+    if (o) ev.registrations.push_back(std::move(*o));
 
   std::map<std::string, std::vector<std::string>> label_order;
   for (const auto& obj : site.objects) {
@@ -220,6 +359,7 @@ void write_evaluation(const std::filesystem::path& out, const Evaluation& ev, co
     for (const auto& t : ev.templates) (void)store.add(t);
   }
   write_predictions_csv(out / "predictions.csv", ev.predictions, ev.poses);
+  if (!ev.registrations.empty()) write_registration_csv(out / "registration.csv", ev.registrations);
   write_file_atomically(out / "metrics.json", metrics_json(ev.report) + "\n");
   ReportDetails details{ev.predictions, draw_misread_frames(out, ev)};
   write_report(out, ev.report, context, details);

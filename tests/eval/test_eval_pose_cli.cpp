@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
 
 
 namespace cbostm {
@@ -81,6 +84,50 @@ TEST(EvalPoseCli, SynthDoorAndBoxGetPoseErrors) {
   EXPECT_THAT(box_exact, HasSubstr("\"frames\":12"));
   EXPECT_LT(number_after(box_exact, "rotation_deg", "median"), 5.0) << box_exact;  // measured 0.32
   EXPECT_LT(number_after(box_exact, "position_m", "median"), 0.02) << box_exact;   // measured 0.0015
+}
+
+// Cross-robot data with registration: templates from r1, tests from r2 and r3; eval --register
+// corrects the frames, prints the sensor pose's error before and after, writes registration.csv,
+// and scores each robot apart.
+TEST(EvalPoseCli, RegisterCorrectsAnotherRobotsFramesAndSaysByHowMuch) {
+  ScratchDir dir;
+  const auto data = dir / "xr", out = dir / "xr_out";
+  ASSERT_EQ(run("synth --out '" + data.string() + "' --scenes window --train 4 --test 6 --train-robots r1 "
+                "--test-robots r2,r3 --mount-bias 0.01,1",
+                dir),
+            0)
+      << slurp(dir / "stderr.txt");
+  ASSERT_EQ(run("eval '" + data.string() + "' --jobs 2 --register --out '" + out.string() + "'", dir), 0)
+      << slurp(dir / "stderr.txt");
+  const std::string text = slurp(dir / "stdout.txt");
+  EXPECT_THAT(text, HasSubstr("Accuracy per robot"));
+  EXPECT_THAT(text, HasSubstr("test frames corrected"));
+  const std::string csv = slurp(out / "registration.csv");
+  EXPECT_THAT(csv, HasSubstr("file,object,robot,applied,reason,fitness"));
+  // Of the 12 test frames, most are corrected, and the corrected ones end nearer where the
+  // reference sits than they began (the rotation after against before, per frame).
+  std::istringstream rows(csv);
+  std::string line;
+  std::getline(rows, line);
+  int corrected = 0, better = 0, frames = 0;
+  while (std::getline(rows, line)) {
+    ++frames;
+    std::vector<std::string> f;
+    std::string cell;
+    for (std::istringstream in(line); std::getline(in, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 15u) << line;  // the quoted reason may hold commas: the figures count from the end
+    if (f[3] != "yes") continue;
+    ++corrected;
+    if (std::stod(f[f.size() - 1]) < std::stod(f[f.size() - 3])) ++better;  // rotation after < before, reference
+  }
+  EXPECT_EQ(frames, 12);
+  EXPECT_GE(corrected, 8) << csv;
+  EXPECT_EQ(better, corrected) << csv;
+  EXPECT_THAT(slurp(out / "metrics.json"), HasSubstr("\"robots\":{\"r2\":"));
+
+  // Registration needs the train frames: a store given instead is refused by name.
+  EXPECT_EQ(run("eval '" + data.string() + "' --register --templates '" + (out / "templates").string() + "'", dir), 1);
+  EXPECT_THAT(slurp(dir / "stderr.txt"), HasSubstr("registering frames needs the templates recorded from train/"));
 }
 
 }  // namespace

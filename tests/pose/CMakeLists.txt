@@ -10,3 +10,5 @@ cbostm_target_options(pose_eval)
 
 cbostm_add_test(test_pose_estimator test_pose_estimator.cpp)
 target_link_libraries(test_pose_estimator PRIVATE cbostm_pose_models)
+
+cbostm_add_test(test_static_registration test_static_registration.cpp)

@@ -4,6 +4,7 @@
 #include "progress.hpp"
 
 #include <cbostm/eval/evaluation.hpp>
+#include <cbostm/eval/registration_metrics.hpp>
 
 #include <fmt/core.h>
 
@@ -20,6 +21,7 @@ struct EvalOptions {
   std::string out;
   bool json = false;
   bool sensor_truth = false;
+  bool register_frames = false;
   bool quiet = false;
   unsigned jobs = 0;
 };
@@ -29,6 +31,7 @@ void run(const EvalOptions& o) {
   cbostm::EvaluationOptions options;
   if (!o.templates.empty()) options.templates = o.templates;
   options.sensor_truth = o.sensor_truth;
+  options.register_frames = o.register_frames;
   options.jobs = o.jobs;
   options.recorded_at = utc_now_iso8601();
   std::optional<ProgressBar> bar;
@@ -43,6 +46,7 @@ void run(const EvalOptions& o) {
   } else {
     fmt::print("{} templates, {} test frames\n\n{}", ev.templates.size(), ev.predictions.size(),
                cbostm::metrics_tables(ev.report));
+    if (!ev.registrations.empty()) fmt::print("\n{}", cbostm::registration_summary(ev.registrations));
   }
   if (!o.out.empty()) {
     cbostm::write_evaluation(o.out, ev, {"cbostm evaluation", dataset.string(), "cboscan eval " + o.dataset, utc_now_iso8601()});
@@ -63,6 +67,9 @@ void add_eval_command(CLI::App& app) {
                 "Estimate poses from the true sensor pose in each frame's truth (sensor_pose) instead of its "
                 "VIEWPOINT, to measure the estimator without the localisation error (the voxels still use the "
                 "VIEWPOINT; a label taken from a hinge angle follows the pose)");
+  cmd->add_flag("--register", opts->register_frames,
+                "Align each frame to its area's static surroundings (a reference built from train/) before the crop, "
+                "and report the sensor pose's error before and after (issue 16)");
   cmd->add_option("--jobs", opts->jobs, "Worker threads (default: all cores)");
   cmd->add_flag("--quiet", opts->quiet, "No progress on stderr");
   cmd->callback([opts] { run(*opts); });

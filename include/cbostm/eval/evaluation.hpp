@@ -8,10 +8,12 @@
 #include <cbostm/eval/report.hpp>
 #include <cbostm/inspector.hpp>
 #include <cbostm/match/template_store.hpp>
+#include <cbostm/pose/static_registration.hpp>
 
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,7 +33,32 @@ struct EvaluationOptions {
   bool sensor_truth = false;
   unsigned jobs = 0;            // worker threads; 0 = all cores
   std::string recorded_at;      // ISO 8601 UTC time stamped on templates recorded from train/
+  // Align every frame to its area's static surroundings before the crop (static_registration.hpp):
+  // a reference per object built from its train frames, the train frames recorded corrected, and
+  // each test frame corrected (or left as it is, and said why). Needs templates recorded here.
+  bool register_frames = false;
+  RegistrationOptions registration;
   EvaluationProgress progress;
+};
+
+// One test frame's registration, and the error of its sensor pose before and after against the
+// truth's (sensor_pose; NaN without one). `_ref`: against the truth moved by the mean error of the
+// frames the reference was built from (the recording robot's own mount and localisation error,
+// which its templates share): what registration can reach.
+struct RegistrationObservation {
+  std::string file, object, robot;
+  bool applied = false;
+  std::string reason;
+  double fitness = 0.0;
+  int fixed_directions = 0;
+  double position_before = std::numeric_limits<double>::quiet_NaN();  // [m]
+  double rotation_before_deg = std::numeric_limits<double>::quiet_NaN();
+  double position_after = std::numeric_limits<double>::quiet_NaN();
+  double rotation_after_deg = std::numeric_limits<double>::quiet_NaN();
+  double position_before_ref = std::numeric_limits<double>::quiet_NaN();
+  double rotation_before_ref_deg = std::numeric_limits<double>::quiet_NaN();
+  double position_after_ref = std::numeric_limits<double>::quiet_NaN();
+  double rotation_after_ref_deg = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Evaluation {
@@ -43,6 +70,7 @@ struct Evaluation {
   bool recorded = false;            // the templates were recorded from train/ (not given)
   std::vector<Prediction> predictions;
   std::vector<PoseObservation> poses;  // frames whose truth has a pose or an angle, for objects with a reference
+  std::vector<RegistrationObservation> registrations;  // with register_frames, one per test frame
   MetricsReport report;
   std::vector<std::string> scoring;   // per object whose score is `auto`: "ID: score auto: what it chose"
   std::vector<std::string> warnings;  // templates that alone set an `auto` threshold, thresholds unavailable
