@@ -182,12 +182,14 @@ std::vector<std::string> draw_misread_frames(const std::filesystem::path& out, c
     const DatasetFrame f = load_dataset_frame(ev.dataset / p.file, site);
     InspectOptions only;
     only.object = p.object;
-    const FrameInspection r = ev.inspector->inspect(f.frame, f.W_T_S, only);
+    const auto corrected = ev.registered_W_T_S.find(p.file);
+    const Eigen::Isometry3d W_T_S = corrected != ev.registered_W_T_S.end() ? corrected->second : f.W_T_S;
+    const FrameInspection r = ev.inspector->inspect(f.frame, W_T_S, only);
     if (r.objects.empty()) continue;
     const std::string name = fmt::format("misread/{:03d}_{}.png", drawn + 1, p.object);
     if (drawn == 0) std::filesystem::create_directories(out / "misread");
     write_inspection_picture(out / name, {.frame = f.frame,
-                                          .W_T_S = f.W_T_S,
+                                          .W_T_S = W_T_S,
                                           .object = site.object(p.object),
                                           .inspection = r.objects.front(),
                                           .closest = closest_templates(*matcher, r.objects.front().match),
@@ -339,6 +341,8 @@ Evaluation evaluate_dataset(const std::filesystem::path& dataset, const Evaluati
   }
   for (auto& o : pose_of)
     if (o) ev.poses.push_back(std::move(*o));
+  for (std::size_t i = 0; i < test.size(); ++i)
+    if (registered[i] && registered[i]->applied) ev.registered_W_T_S[ev.predictions[i].file] = registered[i]->W_T_S;
   for (auto& o : registration_of)
     if (o) ev.registrations.push_back(std::move(*o));
 

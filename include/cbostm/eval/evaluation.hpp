@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -71,6 +72,7 @@ struct Evaluation {
   std::vector<Prediction> predictions;
   std::vector<PoseObservation> poses;  // frames whose truth has a pose or an angle, for objects with a reference
   std::vector<RegistrationObservation> registrations;  // with register_frames, one per test frame
+  std::map<std::string, Eigen::Isometry3d> registered_W_T_S;  // by prediction file: the corrected pose used
   MetricsReport report;
   std::vector<std::string> scoring;   // per object whose score is `auto`: "ID: score auto: what it chose"
   std::vector<std::string> warnings;  // templates that alone set an `auto` threshold, thresholds unavailable
