@@ -142,15 +142,16 @@ DatasetSummary write_dataset(const DatasetOptions& o) {
   o.sensor.validate();
   o.occluders.validate();
   const World world = standard_world(o.scenes, o.robots, o.seed, o.noise, {.areas = o.areas});
-  detail::prepare_output(o.out, o.force);
-  write_file_atomically(o.out / "site.yaml", site_yaml(world));
-  detail::write_references(o.out, world);
-
+  // Checked before anything is written, so that a bad option leaves no half dataset behind.
   const std::vector<const RobotSetup*> train_robots = detail::robots_of(world, o.train_robots, "train-robots");
   const std::vector<const RobotSetup*> test_robots = detail::robots_of(world, o.test_robots, "test-robots");
   if (o.mount_drift.xyz < 0.0 || o.mount_drift.xyz > 0.5 || o.mount_drift.rpy_deg < 0.0 || o.mount_drift.rpy_deg > 30.0)
     throw Error(fmt::format("synth: mount drift {} m, {} deg: expected 0..0.5 m and 0..30 deg", o.mount_drift.xyz,
                             o.mount_drift.rpy_deg));
+  detail::prepare_output(o.out, o.force);
+  write_file_atomically(o.out / "site.yaml", site_yaml(world));
+  detail::write_references(o.out, world);
+
 
   DatasetSummary summary;
   summary.objects = world.objects.size();

@@ -72,6 +72,7 @@ TEST(SynthCrossRobot, UnknownOrRepeatedRobotsAreRefusedByName) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("--test-robots: no robot 'r4' (robots r1..r3)"), std::string::npos) << e.what();
   }
+  EXPECT_FALSE(fs::exists(tmp / "a"));  // refused before anything was written
   o.out = tmp / "b";
   o.test_robots = {};
   o.train_robots = {"r2", "r2"};
