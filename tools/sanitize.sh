@@ -17,6 +17,8 @@ cmake --build "$build" -j "$jobs"
 # detect_leaks: leaks count as findings. The CLI tests run cboscan as a child; it inherits these.
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+# Memory third-party libraries hold until exit by design (fontconfig's caches): see the file.
+export LSAN_OPTIONS="suppressions=$root/tools/lsan-suppressions.txt:print_suppressions=0"
 start=$(date +%s)
 status=0
 ctest --test-dir "$build" --output-on-failure --timeout 1800 "$@" || status=$?

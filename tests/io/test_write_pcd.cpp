@@ -82,9 +82,12 @@ TEST_P(WriteRoundTrip, UnorganisedAndEmptyFrames) {
   const Frame e = read_frame(t / "e.pcd");
   EXPECT_EQ(e.size(), 0u);
   EXPECT_EQ(e.width, 0u);
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  EXPECT_EQ(pcl::io::loadPCDFile((t / "e.pcd").string(), cloud), 0);
-  EXPECT_TRUE(cloud.empty());
+  // PCL reads it as an empty cloud. Into its blob, not a PointCloud<PointXYZ>: PCL 1.13's
+  // fromPCLPointCloud2 takes &cloud[0] of the empty cloud, which UBSan reports (in PCL's header).
+  pcl::PCLPointCloud2 blob;
+  EXPECT_EQ(pcl::PCDReader().read((t / "e.pcd").string(), blob), 0);
+  EXPECT_EQ(static_cast<std::size_t>(blob.width) * blob.height, 0u);
+  EXPECT_TRUE(blob.data.empty());
 }
 
 TEST_P(WriteRoundTrip, OverwritesAnExistingFileWhole) {
