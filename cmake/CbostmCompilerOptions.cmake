@@ -33,4 +33,12 @@ endfunction()
 if(CBOSTM_SANITIZE)
   add_compile_options(-fsanitize=${CBOSTM_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${CBOSTM_SANITIZE})
+  # Under AddressSanitizer Eigen stops trusting glibc's 16-byte aligned malloc and pads its aligned
+  # blocks itself, while Debian's libpcl (built without it) does not: a block PCL allocates and our
+  # code frees (an ESF signature's vector) or the other way round is then freed wrong, which ASan
+  # reports as a heap overflow in Eigen's handmade_aligned_free. Telling Eigen what glibc does
+  # makes both sides agree again; an uninstrumented build has this value already.
+  if(CBOSTM_SANITIZE MATCHES "address")
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
 endif()
