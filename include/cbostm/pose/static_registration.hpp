@@ -112,7 +112,7 @@ struct FrameRegistration {
   double fitness = 0.0;        // share of the shell's points within `inlier` of the reference
   double rmse = 0.0;           // [m] of those points
   std::size_t points = 0;      // shell points used
-  int fixed_directions = 0;    // of the 6, how many the static part constrained
+  int fixed_directions = 0;    // of the 6, how many the points fixed better than the prior did
   std::string reason;          // empty when applied
 };
 
