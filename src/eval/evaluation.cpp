@@ -79,22 +79,6 @@ DatasetFrame load_dataset_frame(const std::filesystem::path& file, const Site& s
   return f;
 }
 
-// The mean of small rigid motions: rotation vectors and translations averaged.
-Eigen::Isometry3d mean_motion(const std::vector<Eigen::Isometry3d>& motions) {
-  Eigen::Vector3d w = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
-  for (const Eigen::Isometry3d& m : motions) {
-    const Eigen::AngleAxisd aa(m.linear());
-    w += aa.angle() * aa.axis();
-    t += m.translation();
-  }
-  Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
-  if (motions.empty()) return M;
-  w /= static_cast<double>(motions.size());
-  M.translation() = t / static_cast<double>(motions.size());
-  if (w.norm() > 0.0) M.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
-  return M;
-}
-
 // Position [m] and rotation [deg] of the motion from `truth` to `estimate`.
 std::pair<double, double> pose_error(const Eigen::Isometry3d& truth, const Eigen::Isometry3d& estimate) {
   const Eigen::Isometry3d d = truth.inverse() * estimate;

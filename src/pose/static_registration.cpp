@@ -75,26 +75,6 @@ std::vector<Eigen::Vector3d> static_voxels(const std::vector<std::vector<Eigen::
   return out;
 }
 
-// The mean of small rigid motions (rotation vectors and translations averaged).
-Eigen::Isometry3d mean_motion(const std::vector<Eigen::Isometry3d>& C, const std::vector<bool>& use) {
-  Eigen::Vector3d w = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
-  int n = 0;
-  for (std::size_t i = 0; i < C.size(); ++i) {
-    if (!use[i]) continue;
-    const Eigen::AngleAxisd aa(C[i].linear());
-    w += aa.angle() * aa.axis();
-    t += C[i].translation();
-    ++n;
-  }
-  Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
-  if (n == 0) return M;
-  w /= n;
-  t /= n;
-  if (w.norm() > 0.0) M.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
-  M.translation() = t;
-  return M;
-}
-
 Information6d diagonal(double rotation_deg, double translation) {
   const double r = rotation_deg * std::numbers::pi / 180.0;
   Information6d D = Information6d::Zero();
@@ -169,7 +149,10 @@ StaticReference StaticReferenceBuilder::build(std::vector<Eigen::Isometry3d>* co
     use[anchor] = true;
     if (round == 0) C[anchor] = Eigen::Isometry3d::Identity();
     // Where the frames believed they were, on average: no frame's own error becomes the reference's.
-    const Eigen::Isometry3d M_inv = mean_motion(C, use).inverse();
+    std::vector<Eigen::Isometry3d> used;
+    for (std::size_t i = 0; i < n; ++i)
+      if (use[i]) used.push_back(C[i]);
+    const Eigen::Isometry3d M_inv = mean_motion(used).inverse();
     for (std::size_t i = 0; i < n; ++i)
       if (use[i]) C[i] = M_inv * C[i];
     voxels = static_voxels(shells_, C, use, area_, options_);
@@ -301,6 +284,13 @@ MountPrior MountBiasEstimator::prior() const {
   p.mount = pose_detail::motion_of(p.information.ldlt().solve(weighted_));
   p.frames = frames_;
   return p;
+}
+
+Eigen::Isometry3d mean_motion(const std::vector<Eigen::Isometry3d>& motions) {
+  pose_detail::Twist sum = pose_detail::Twist::Zero();
+  for (const Eigen::Isometry3d& m : motions) sum += pose_detail::twist_of(m);
+  return motions.empty() ? Eigen::Isometry3d::Identity()
+                         : pose_detail::motion_of(sum / static_cast<double>(motions.size()));
 }
 
 FrameRegistration register_frame(const FrameView& frame, const Eigen::Isometry3d& W_T_S, const AreaBox& area,

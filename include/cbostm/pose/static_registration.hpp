@@ -159,6 +159,10 @@ class MountBiasEstimator {
   std::size_t frames_ = 0;
 };
 
+// The mean of small rigid motions (their rotation vectors and translations averaged): where a set
+// of corrections sits on average. Identity for none.
+[[nodiscard]] Eigen::Isometry3d mean_motion(const std::vector<Eigen::Isometry3d>& motions);
+
 // The same for one frame (prepares the reference each call).
 [[nodiscard]] FrameRegistration register_frame(const FrameView& frame, const Eigen::Isometry3d& W_T_S,
                                                const AreaBox& area, const StaticReference& reference,
